@@ -1,0 +1,89 @@
+# The verbs a user types. Every target installs what it needs into .venv first.
+#   make run-sim [CONTROLLER=pid|tqc-hp|tqc-ea] [ISOLATE=1]
+#   make test [ISOLATE=1]
+# ISOLATE=1 runs the target inside a private network namespace (root needed) with a
+# multicast route on loopback, so LCM test traffic never reaches the machine's network.
+
+PYTHON ?= python3
+VENV ?= .venv
+TORCH_SPEC ?= torch==2.13.0
+PY := $(VENV)/bin/python
+STAMP := $(VENV)/.installed
+CONTROLLER ?= best
+LOG ?=
+ISOLATE ?= 0
+ARGS ?=
+
+ifeq ($(ISOLATE),1)
+RUN = unshare -n sh -c 'ip link set lo up && ip route add 224.0.0.0/4 dev lo && exec "$$@"' sh
+else
+RUN =
+endif
+
+.PHONY: all venv run-sim test lcmtypes spy replay bench bench-sim bench-power lint fit-power \
+        tune-pid train-hp train-ea eval eval-lcm faults clean help
+
+help:
+	@echo "targets: run-sim test lcmtypes spy replay LOG=... bench lint fit-power tune-pid"
+	@echo "         train-hp train-ea eval eval-lcm faults   (ISOLATE=1: private network namespace)"
+
+venv: $(STAMP)
+
+$(STAMP): pyproject.toml
+	test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip install -q "$(TORCH_SPEC)"
+	$(PY) -m pip install -q -e ".[test,figures]"
+	touch $(STAMP)
+
+run-sim: $(STAMP)
+	$(RUN) $(PY) -m auvstack.run_sim --controller $(CONTROLLER) $(ARGS)
+
+test: $(STAMP)
+	$(RUN) $(PY) -m pytest -q $(ARGS)
+
+lcmtypes: $(STAMP)
+	$(PY) -m auvstack.lcmtypes_tool generate
+
+spy: $(STAMP)
+	$(PY) -m auvstack.lcmtypes_tool jar
+	$(PY) -m auvstack.lcmtypes_tool spy
+
+replay: $(STAMP)
+	@test -n "$(LOG)" || (echo "make replay: give LOG=path/to/logfile" >&2; exit 2)
+	$(RUN) $(PY) -m auvstack.replay "$(LOG)" $(ARGS)
+
+bench: bench-sim bench-power
+
+bench-sim: $(STAMP)
+	$(RUN) $(PY) bench/bench_sim.py
+
+bench-power: $(STAMP)
+	$(RUN) $(PY) bench/bench_power.py
+
+lint: $(STAMP)
+	$(PY) -m ruff check .
+
+fit-power: $(STAMP)
+	for v in 12 14 16 18 20; do $(PY) -m power_monitor fit --voltage $$v || exit 1; done
+
+tune-pid: $(STAMP)
+	$(PY) -m controller_node.tune $(ARGS)
+
+train-hp: $(STAMP)
+	$(PY) -m controller_node.train --config controller_node/config/train_tqc_hp.yaml $(ARGS)
+
+train-ea: $(STAMP)
+	$(PY) -m controller_node.train --config controller_node/config/train_tqc_ea.yaml $(ARGS)
+
+eval: $(STAMP)
+	$(PY) -m evaluation $(ARGS)
+
+eval-lcm: $(STAMP)
+	$(RUN) $(PY) -m evaluation.lcm_eval $(ARGS)
+
+faults: $(STAMP)
+	$(RUN) $(PY) -m pytest -q -s tests/test_faults.py $(ARGS)
+
+clean:
+	rm -rf build logs .pytest_cache

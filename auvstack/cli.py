@@ -1,0 +1,46 @@
+"""Command-line conventions shared by every node: one line and exit 2 on bad input."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Callable
+
+from auvstack.errors import ConfigError
+from auvstack.lcmio import DEFAULT_PREFIX
+
+
+class OneLineArgumentParser(argparse.ArgumentParser):
+    """argparse that reports a bad argument as one line (``prog: error: ...``), exit 2."""
+
+    def error(self, message: str):  # noqa: D401 - argparse API
+        sys.stderr.write(f"{self.prog}: error: {message}\n")
+        raise SystemExit(2)
+
+
+def add_lcm_arguments(parser: argparse.ArgumentParser) -> None:
+    """The two arguments every node takes (INTERFACE.md, 'Command line')."""
+    parser.add_argument(
+        "--lcm-url",
+        default=None,
+        help="LCM URL (default: $LCM_DEFAULT_URL, else LCM's own udpm://239.255.76.67:7667?ttl=0)",
+    )
+    parser.add_argument(
+        "--prefix",
+        default=DEFAULT_PREFIX,
+        help="channel prefix, the vehicle name in capitals (default: %(default)s)",
+    )
+
+
+def run_main(prog: str, body: Callable[[], int | None]) -> int:
+    """Run a node's main body; a :class:`ConfigError` becomes one line and exit 2.
+
+    Ctrl-C ends the node quietly with status 0 (the launcher's normal stop).
+    """
+    try:
+        return int(body() or 0)
+    except ConfigError as err:
+        sys.stderr.write(f"{prog}: error: {err}\n")
+        return 2
+    except KeyboardInterrupt:
+        return 0

@@ -1,0 +1,252 @@
+"""Vehicle files: one YAML per vehicle, validated at load, turned into the matrices
+of Fossen's 6-DOF model (Fossen 2021, ch. 3, 4, 6).
+
+The :class:`Vehicle` is the one source of truth for mass, geometry and thrusters; the
+simulator core, the PID's thrust allocation and the docs read it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+import numpy as np
+
+from auvstack import VEHICLES_DIR
+from auvstack.config import Checker, load_yaml
+from auvstack.errors import ConfigError
+
+BUILTIN_VEHICLES = {"mola": "mola.yaml", "bluerov2_heavy": "bluerov2_heavy.yaml"}
+
+_TOP_KEYS = {
+    "name", "water_density", "gravity", "displaced_volume", "mass", "center_of_gravity",
+    "center_of_buoyancy", "inertia_cg", "added_mass", "linear_damping",
+    "quadratic_damping", "thrusters", "environment", "sensors",
+}
+_SENSOR_KEYS = {
+    "dvl": {"rate_hz", "position", "beam_angle_deg", "velocity_noise_std", "velocity_bias",
+            "min_altitude", "max_altitude"},
+    "imu": {"rate_hz", "orientation_noise_std_deg", "angular_rate_noise_std",
+            "angular_rate_bias", "acceleration_noise_std", "acceleration_bias"},
+    "depth": {"rate_hz", "noise_std", "bias"},
+}
+
+
+def skew(v: np.ndarray) -> np.ndarray:
+    """S(λ), the skew-symmetric cross-product matrix: S(a) b = a × b (Fossen 2021, eq. 2.10)."""
+    x, y, z = v
+    return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+
+
+def rigid_body_mass_matrix(mass: float, r_g: np.ndarray, inertia_cg: np.ndarray) -> np.ndarray:
+    """M_RB about CO with the CG at r_g (Fossen 2021, eq. 3.44);
+    I_o = I_g - m S(r_g)² (parallel-axis theorem, eq. 3.37)."""
+    S = skew(r_g)
+    inertia_o = np.diag(inertia_cg) - mass * S @ S
+    M = np.zeros((6, 6))
+    M[:3, :3] = mass * np.eye(3)
+    M[:3, 3:] = -mass * S
+    M[3:, :3] = mass * S
+    M[3:, 3:] = inertia_o
+    return M
+
+
+def rpy_axis(rpy_deg: np.ndarray) -> np.ndarray:
+    """Local x axis of R = Rz(yaw) Ry(pitch) Rx(roll) (the Stonefish thruster convention)."""
+    roll, pitch, yaw = np.deg2rad(rpy_deg)
+    # First column of Rz Ry Rx; roll does not move the x axis.
+    del roll
+    return np.array([np.cos(yaw) * np.cos(pitch), np.sin(yaw) * np.cos(pitch), -np.sin(pitch)])
+
+
+def thrust_configuration_matrix(positions: np.ndarray, directions: np.ndarray) -> np.ndarray:
+    """T (6 × n): column i = [d_i; r_i × d_i], so τ = T f (Fossen 2021, eq. 11.x, 'T(α)')."""
+    return np.vstack([directions.T, np.cross(positions, directions).T])
+
+
+@dataclass(frozen=True)
+class SensorConfig:
+    dvl: dict
+    imu: dict
+    depth: dict
+
+
+@dataclass(frozen=True)
+class Vehicle:
+    """Everything the 6-DOF model needs, in SI units and Fossen's notation."""
+
+    name: str
+    source: str
+    rho: float
+    g: float
+    volume: float
+    mass: float
+    r_g: np.ndarray
+    r_b: np.ndarray
+    inertia_cg: np.ndarray
+    added_mass: np.ndarray  # X_udot .. N_rdot (<= 0)
+    linear_damping: np.ndarray  # X_u .. N_r (<= 0)
+    quadratic_damping: np.ndarray  # X_u|u| .. N_r|r| (<= 0)
+    thruster_names: tuple
+    thruster_positions: np.ndarray  # (n, 3)
+    thruster_directions: np.ndarray  # (n, 3) unit, direction of positive thrust
+    thruster_time_constant: float
+    supply_voltage: float
+    seabed_depth: float
+    atmospheric_pressure_mbar: float
+    sensors: SensorConfig = field(repr=False)
+
+    @property
+    def num_thrusters(self) -> int:
+        return len(self.thruster_names)
+
+    @property
+    def weight(self) -> float:
+        """W = m g."""
+        return self.mass * self.g
+
+    @property
+    def buoyancy(self) -> float:
+        """B = ρ g ∇."""
+        return self.rho * self.g * self.volume
+
+    @property
+    def M_RB(self) -> np.ndarray:
+        return rigid_body_mass_matrix(self.mass, self.r_g, self.inertia_cg)
+
+    @property
+    def M_A(self) -> np.ndarray:
+        """M_A = -diag(X_u̇, Y_v̇, Z_ẇ, K_ṗ, M_q̇, N_ṙ) (Fossen 2021, eq. 6.51, diagonal)."""
+        return -np.diag(self.added_mass)
+
+    @property
+    def M(self) -> np.ndarray:
+        """M = M_RB + M_A (Fossen 2021, eq. 6.2)."""
+        return self.M_RB + self.M_A
+
+    @property
+    def T(self) -> np.ndarray:
+        """Thrust configuration matrix (6 × n)."""
+        return thrust_configuration_matrix(self.thruster_positions, self.thruster_directions)
+
+    def with_payload(self, mass: float, position) -> Vehicle:
+        """This vehicle with a point mass added (no added volume): new m, r_g, I_g."""
+        p = np.asarray(position, dtype=float)
+        m_total = self.mass + mass
+        r_g = (self.mass * self.r_g + mass * p) / m_total
+        # Parallel axes about the new CG (principal axes kept: diagonal terms only).
+        d_old = self.r_g - r_g
+        d_new = p - r_g
+        inertia = self.inertia_cg.copy()
+        for i in range(3):
+            j, k = [a for a in range(3) if a != i]
+            inertia[i] += self.mass * (d_old[j] ** 2 + d_old[k] ** 2)
+            inertia[i] += mass * (d_new[j] ** 2 + d_new[k] ** 2)
+        return replace(self, mass=m_total, r_g=r_g, inertia_cg=inertia)
+
+
+def resolve_vehicle_path(vehicle: str | Path) -> Path:
+    """``mola``, ``bluerov2_heavy`` or a path to a YAML file."""
+    name = str(vehicle)
+    if name in BUILTIN_VEHICLES:
+        return VEHICLES_DIR / BUILTIN_VEHICLES[name]
+    p = Path(name)
+    if p.suffix.lower() not in (".yaml", ".yml"):
+        raise ConfigError(
+            f"unknown vehicle '{name}': use {' or '.join(BUILTIN_VEHICLES)} or a .yaml path"
+        )
+    return p
+
+
+def load_vehicle(vehicle: str | Path = "mola") -> Vehicle:
+    """Load and validate a vehicle file (see ``auvstack/vehicles/mola.yaml``)."""
+    path = resolve_vehicle_path(vehicle)
+    raw = load_yaml(path)
+    c = Checker(str(path))
+    c.keys(raw, "", _TOP_KEYS)
+    name = c.string(raw["name"], "name")
+    rho = c.number(raw["water_density"], "water_density", positive=True)
+    g = c.number(raw["gravity"], "gravity", positive=True)
+    volume = c.number(raw["displaced_volume"], "displaced_volume", positive=True)
+    mass = c.number(raw["mass"], "mass", positive=True)
+    r_g = c.vector(raw["center_of_gravity"], "center_of_gravity", 3)
+    r_b = c.vector(raw["center_of_buoyancy"], "center_of_buoyancy", 3)
+    inertia = c.vector(raw["inertia_cg"], "inertia_cg", 3, positive=True)
+    added = c.vector(raw["added_mass"], "added_mass", 6, nonpos=True)
+    lin = c.vector(raw["linear_damping"], "linear_damping", 6, nonpos=True)
+    quad = c.vector(raw["quadratic_damping"], "quadratic_damping", 6, nonpos=True)
+    if np.any(np.abs(np.concatenate([r_g, r_b])) > 10.0):
+        c.fail("center_of_gravity", "CG/CB more than 10 m from the origin is not physical")
+    if inertia[0] + inertia[1] < inertia[2] or inertia[1] + inertia[2] < inertia[0] \
+            or inertia[0] + inertia[2] < inertia[1]:
+        c.fail("inertia_cg", "violates the triangle inequality of principal inertias")
+
+    th = raw["thrusters"]
+    c.keys(th, "thrusters", {"model", "supply_voltage", "time_constant", "units"})
+    if th["model"] != "T200":
+        c.fail("thrusters.model", f"only T200 is modelled, got {th['model']!r}")
+    voltage = c.number(th["supply_voltage"], "thrusters.supply_voltage", positive=True)
+    if not 10.0 <= voltage <= 20.0:
+        c.fail("thrusters.supply_voltage", "the T200 data covers 10-20 V")
+    tau = c.number(th["time_constant"], "thrusters.time_constant", positive=True)
+    units = th["units"]
+    if not isinstance(units, list) or not units:
+        c.fail("thrusters.units", "expected a non-empty list of thrusters")
+    names, positions, directions = [], [], []
+    for i, u in enumerate(units):
+        key = f"thrusters.units[{i}]"
+        if isinstance(u, dict) and "direction" in u:
+            c.keys(u, key, {"name", "position", "direction"})
+            d = c.vector(u["direction"], f"{key}.direction", 3)
+        else:
+            c.keys(u, key, {"name", "position", "rpy_deg", "inverted"})
+            d = rpy_axis(c.vector(u["rpy_deg"], f"{key}.rpy_deg", 3))
+            if c.boolean(u["inverted"], f"{key}.inverted"):
+                d = -d
+        norm = np.linalg.norm(d)
+        if not 0.99 < norm < 1.01:
+            c.fail(f"{key}.direction", f"must be a unit vector, norm is {norm:.4f}")
+        names.append(c.string(u["name"], f"{key}.name"))
+        positions.append(c.vector(u["position"], f"{key}.position", 3))
+        directions.append(d / norm)
+
+    env = raw["environment"]
+    c.keys(env, "environment", {"seabed_depth", "atmospheric_pressure"})
+    seabed = c.number(env["seabed_depth"], "environment.seabed_depth", positive=True)
+    p_atm = c.number(env["atmospheric_pressure"], "environment.atmospheric_pressure",
+                     positive=True)
+
+    sensors_raw = raw["sensors"]
+    c.keys(sensors_raw, "sensors", set(_SENSOR_KEYS))
+    sensors = {}
+    for sname, keys in _SENSOR_KEYS.items():
+        s = sensors_raw[sname]
+        c.keys(s, f"sensors.{sname}", keys)
+        parsed = {}
+        for k in keys:
+            val = s[k]
+            kk = f"sensors.{sname}.{k}"
+            if isinstance(val, list):
+                parsed[k] = c.vector(val, kk, len(val))
+                if len(val) != 3:
+                    c.fail(kk, "expected a list of 3 numbers")
+            else:
+                parsed[k] = c.number(val, kk, nonneg=True)
+        if parsed["rate_hz"] <= 0:
+            c.fail(f"sensors.{sname}.rate_hz", "must be positive")
+        sensors[sname] = parsed
+
+    v = Vehicle(
+        name=name, source=str(path), rho=rho, g=g, volume=volume, mass=mass, r_g=r_g,
+        r_b=r_b, inertia_cg=inertia, added_mass=added, linear_damping=lin,
+        quadratic_damping=quad, thruster_names=tuple(names),
+        thruster_positions=np.array(positions), thruster_directions=np.array(directions),
+        thruster_time_constant=tau, supply_voltage=voltage, seabed_depth=seabed,
+        atmospheric_pressure_mbar=p_atm, sensors=SensorConfig(**sensors),
+    )
+    eig = np.linalg.eigvalsh(0.5 * (v.M + v.M.T))
+    if eig.min() <= 0:
+        c.fail("inertia_cg", "the mass matrix M = M_RB + M_A is not positive definite")
+    if np.linalg.matrix_rank(v.T) < 6:
+        c.fail("thrusters.units", "the thrusters cannot produce a wrench in all 6 DOF (rank < 6)")
+    return v

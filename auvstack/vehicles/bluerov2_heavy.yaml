@@ -1,0 +1,55 @@
+# Blue Robotics BlueROV2 Heavy: 8 T200 thrusters (4 horizontal vectored, 4 vertical).
+# Source: von Benzon, Sorensen, Uth, Jouffroy, Liniger, Pedersen, "An Open-Source
+# Benchmark Simulator: Control of a BlueROV2 Underwater Robot", J. Mar. Sci. Eng. 2022,
+# 10, 1898, Table A1; signs written as Fossen (2021) uses them. C_RB and C_A are derived
+# from the mass matrices (Fossen's m2c form), not copied from the paper (known errata).
+name: BLUEROV2_HEAVY
+water_density: 1000.0
+gravity: 9.82
+displaced_volume: 0.0134
+mass: 13.5
+center_of_gravity: [0.0, 0.0, 0.0]
+center_of_buoyancy: [0.0, 0.0, -0.01]
+inertia_cg: [0.26, 0.23, 0.37]
+added_mass: [-6.36, -7.12, -18.68, -0.189, -0.135, -0.222]
+linear_damping: [-13.7, 0.0, -33.0, 0.0, -0.8, 0.0]
+quadratic_damping: [-141.0, -217.0, -190.0, -1.19, -0.47, -1.5]
+thrusters:
+  model: T200
+  supply_voltage: 16.0
+  time_constant: 0.2           # s (not in the source; the T200 value used for MOLA)
+  # Horizontal T1-T4: r_i = Rz(alpha_i)(0.156, 0.111, 0.085), alpha = (0, 5.05, 1.91, pi);
+  # direction Rz(beta_i)(1/sqrt2, -1/sqrt2, 0), beta = (0, pi/2, 3pi/2, pi).
+  # Vertical T5-T8: r_i = Rz(gamma_i)(0.12, 0.218, 0), gamma = (0, 4.15, 1.01, pi), (0, 0, -1).
+  units:
+    - {name: T1, position: [0.156, 0.111, 0.085], direction: [0.707107, -0.707107, 0.0]}
+    - {name: T2, position: [0.15641, -0.11043, 0.085], direction: [0.707107, 0.707107, 0.0]}
+    - {name: T3, position: [-0.15658, 0.11018, 0.085], direction: [-0.707107, -0.707107, 0.0]}
+    - {name: T4, position: [-0.156, -0.111, 0.085], direction: [-0.707107, 0.707107, 0.0]}
+    - {name: T5, position: [0.12, 0.218, 0.0], direction: [0.0, 0.0, -1.0]}
+    - {name: T6, position: [0.12044, -0.21776, 0.0], direction: [0.0, 0.0, -1.0]}
+    - {name: T7, position: [-0.12079, 0.21757, 0.0], direction: [0.0, 0.0, -1.0]}
+    - {name: T8, position: [-0.12, -0.218, 0.0], direction: [0.0, 0.0, -1.0]}
+environment:
+  seabed_depth: 30.0
+  atmospheric_pressure: 1013.25
+sensors:
+  dvl:
+    rate_hz: 5.0
+    position: [-0.1, 0.0, 0.15]
+    beam_angle_deg: 22.5
+    velocity_noise_std: 0.0015
+    velocity_bias: [0.0, 0.0, 0.0]
+    min_altitude: 0.05
+    max_altitude: 40.0
+  imu:
+    rate_hz: 20.0
+    orientation_noise_std_deg: [0.1, 0.1, 0.5]
+    angular_rate_noise_std: 0.000873
+    angular_rate_bias: [0.0, 0.0, 0.0]
+    acceleration_noise_std: 0.01
+    acceleration_bias: [0.0, 0.0, 0.0]
+  depth:
+    rate_hz: 5.0
+    noise_std: 0.01
+    bias: 0.0

@@ -1,0 +1,370 @@
+"""The 6-DOF Fossen model of an AUV with T200 thrusters: a pure, batched core.
+
+State of N vehicles (one row each), :class:`SimState`::
+
+    x[:, 0:3]    p    position in NED (m)
+    x[:, 3:7]    q    unit quaternion x, y, z, w, body -> NED
+    x[:, 7:13]   ν    body twist u, v, w, p, q, r (m/s, rad/s)
+    x[:, 13:]    f    each thruster's rotor thrust (N), first-order lag
+
+Equations (Fossen 2021, Handbook of Marine Craft Hydrodynamics and Motion Control,
+2nd ed.), with ν_r = ν − ν_c the velocity relative to a constant, irrotational
+ocean current (eq. 10.1; ν_c = [R(q)ᵀ v_c, 0])::
+
+    ṗ   = R(q) v                                       (eq. 2.83, 2.72)
+    q̇   = ½ q ⊗ [ω, 0]                                 (eq. 2.86 / 2.88)
+    M ν̇_r + C_RB(ν_r) ν_r + C_A(ν_r) ν_r + D(ν_r) ν_r + g(q) = τ   (eq. 10.5, 6.2)
+    ν̇   = ν̇_r + [−ω × R(q)ᵀ v_c; 0]                    (d/dt of ν_c in the body frame)
+    ḟ   = (f_ss(PWM) − f) / T_rotor                     (first-order rotor lag)
+    τ   = T · (s ⊙ f)                                   (eq. 11.x, T the configuration matrix)
+
+M = M_RB + M_A (eq. 3.44 with CG offset, 6.51); C_RB is the linear-velocity-independent
+skew-symmetric form (eq. 3.63, which Property 10.1 needs for the relative-velocity
+model); C_A follows Fossen's m2c form (eq. 6.43); D = −diag(D_lin) − diag(D_quad)|ν_r|
+(eq. 6.57-6.60, diagonal); g(q) from weight and buoyancy at r_g and r_b (eq. 4.6).
+s is a per-thruster strength (1 = nominal; 0 = a failed thruster).
+
+Integration: classic fixed-step RK4, ``substeps`` per 50 ms control step, the
+quaternion renormalised after each substep. The PWM (hence f_ss) is held over the
+control step, as a zero-order hold of the 20 Hz command.
+
+All functions are pure: ``step(state, pwm, params) -> state``. The kernels are compiled
+with numba and run the batch in parallel over the machine's cores.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numba as nb
+import numpy as np
+
+from auvstack import CONTROL_PERIOD_S
+from auvstack.t200 import T200Table, load_table, thrust_from_pwm
+from auvstack.vehicle import Vehicle, rigid_body_mass_matrix
+
+NUM_RIGID = 13  # p(3) q(4) ν(6)
+DEFAULT_SUBSTEPS = 4
+
+
+class SimState(NamedTuple):
+    """Immutable record of a batch of N vehicles at one time (see module docstring)."""
+
+    x: np.ndarray  # (N, 13 + n_thrusters)
+    t: float  # seconds since the start (or the last reset)
+
+    @property
+    def position(self) -> np.ndarray:
+        return self.x[:, 0:3]
+
+    @property
+    def quaternion(self) -> np.ndarray:
+        return self.x[:, 3:7]
+
+    @property
+    def nu(self) -> np.ndarray:
+        return self.x[:, 7:13]
+
+    @property
+    def thrust(self) -> np.ndarray:
+        return self.x[:, 13:]
+
+
+class Params(NamedTuple):
+    """Per-vehicle model parameters, batched over N (so each env can be randomised)."""
+
+    M_inv: np.ndarray  # (N, 6, 6)
+    mass: np.ndarray  # (N,)
+    r_g: np.ndarray  # (N, 3)
+    inertia_o: np.ndarray  # (N, 3, 3) about CO
+    added_mass: np.ndarray  # (N, 6), Fossen's signs (<= 0)
+    linear_damping: np.ndarray  # (N, 6), <= 0
+    quadratic_damping: np.ndarray  # (N, 6), <= 0
+    weight: np.ndarray  # (N,)
+    buoyancy: np.ndarray  # (N,)
+    r_b: np.ndarray  # (N, 3)
+    T: np.ndarray  # (6, n) thrust configuration
+    thrust_scale: np.ndarray  # (N, n)
+    rotor_time_constant: np.ndarray  # (N,)
+    current_ned: np.ndarray  # (N, 3), m/s
+    gravity: float
+    table: T200Table
+
+    @property
+    def n(self) -> int:
+        return self.M_inv.shape[0]
+
+
+def make_params(
+    vehicle: Vehicle,
+    n: int = 1,
+    current_ned=(0.0, 0.0, 0.0),
+    thrust_scale=None,
+    mass_scale=None,
+    buoyancy_scale=None,
+    damping_scale=None,
+) -> Params:
+    """Batch parameters of ``n`` copies of ``vehicle``; optional per-vehicle scales
+    (arrays of shape (n,) or (n, n_thrusters)) for domain randomisation and faults."""
+    nt = vehicle.num_thrusters
+    ones = np.ones(n)
+    ms = ones if mass_scale is None else np.broadcast_to(mass_scale, (n,)).astype(float)
+    bs = ones if buoyancy_scale is None else np.broadcast_to(buoyancy_scale, (n,)).astype(float)
+    ds = ones if damping_scale is None else np.broadcast_to(damping_scale, (n,)).astype(float)
+    M_inv = np.empty((n, 6, 6))
+    inertia_o = np.empty((n, 3, 3))
+    M_A = -np.diag(vehicle.added_mass)
+    cache: dict[float, tuple] = {}
+    for i in range(n):
+        key = float(ms[i])
+        if key not in cache:
+            M_rb = rigid_body_mass_matrix(vehicle.mass * key, vehicle.r_g, vehicle.inertia_cg * key)
+            cache[key] = (np.linalg.inv(M_rb + M_A), M_rb[3:, 3:])
+        M_inv[i], inertia_o[i] = cache[key]
+    if thrust_scale is None:
+        ts = np.ones((n, nt))
+    else:
+        ts = np.array(np.broadcast_to(thrust_scale, (n, nt)), dtype=float)
+    return Params(
+        M_inv=M_inv,
+        mass=vehicle.mass * ms,
+        r_g=np.tile(vehicle.r_g, (n, 1)),
+        inertia_o=inertia_o,
+        added_mass=np.tile(vehicle.added_mass, (n, 1)),
+        linear_damping=np.tile(vehicle.linear_damping, (n, 1)) * ds[:, None],
+        quadratic_damping=np.tile(vehicle.quadratic_damping, (n, 1)) * ds[:, None],
+        weight=vehicle.weight * ms,
+        buoyancy=vehicle.buoyancy * bs,
+        r_b=np.tile(vehicle.r_b, (n, 1)),
+        T=np.ascontiguousarray(vehicle.T),
+        thrust_scale=ts,
+        rotor_time_constant=np.full(n, vehicle.thruster_time_constant),
+        current_ned=np.tile(np.asarray(current_ned, dtype=float), (n, 1)),
+        gravity=vehicle.g,
+        table=load_table(vehicle.supply_voltage),
+    )
+
+
+def initial_state(
+    position: np.ndarray, quaternion: np.ndarray, nu: np.ndarray | None = None,
+    num_thrusters: int = 8,
+) -> SimState:
+    """A batch at rest (or with twist ``nu``), rotors stopped, t = 0."""
+    position = np.atleast_2d(np.asarray(position, dtype=float))
+    n = position.shape[0]
+    q = np.atleast_2d(np.asarray(quaternion, dtype=float))
+    q = q / np.linalg.norm(q, axis=1, keepdims=True)
+    x = np.zeros((n, NUM_RIGID + num_thrusters))
+    x[:, 0:3] = position
+    x[:, 3:7] = q
+    if nu is not None:
+        x[:, 7:13] = np.atleast_2d(nu)
+    return SimState(x=x, t=0.0)
+
+
+# ---------------------------------------------------------------------------------
+# Compiled kernels. One vehicle's right-hand side, written out in scalars so that
+# numba allocates nothing in the inner loop.
+# ---------------------------------------------------------------------------------
+
+
+@nb.njit(cache=True, fastmath=False, inline="always")
+def _cross(ax, ay, az, bx, by, bz):
+    return ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
+
+
+@nb.njit(cache=True)
+def _rhs(x, f_ss, i, M_inv, mass, r_g, I_o, MA, Dl, Dq, W, B, r_b, T, ts, tau_r, vc, out):
+    """ẋ of vehicle i (module docstring) into ``out``; ``x`` is that vehicle's state."""
+    qx, qy, qz, qw = x[3], x[4], x[5], x[6]
+    # R(q), Fossen eq. 2.72 (x, y, z, w storage)
+    r00 = 1 - 2 * (qy * qy + qz * qz)
+    r01 = 2 * (qx * qy - qz * qw)
+    r02 = 2 * (qx * qz + qy * qw)
+    r10 = 2 * (qx * qy + qz * qw)
+    r11 = 1 - 2 * (qx * qx + qz * qz)
+    r12 = 2 * (qy * qz - qx * qw)
+    r20 = 2 * (qx * qz - qy * qw)
+    r21 = 2 * (qy * qz + qx * qw)
+    r22 = 1 - 2 * (qx * qx + qy * qy)
+    u, v, w, p, q, r = x[7], x[8], x[9], x[10], x[11], x[12]
+    # Current in the body frame, ν_c = R^T v_c; relative velocity ν_r = ν - ν_c.
+    cx = r00 * vc[i, 0] + r10 * vc[i, 1] + r20 * vc[i, 2]
+    cy = r01 * vc[i, 0] + r11 * vc[i, 1] + r21 * vc[i, 2]
+    cz = r02 * vc[i, 0] + r12 * vc[i, 1] + r22 * vc[i, 2]
+    ur, vr, wr = u - cx, v - cy, w - cz
+    # Kinematics, eq. 2.83 and 2.86: ṗ = R v, q̇ = ½ q ⊗ (ω, 0)
+    out[0] = r00 * u + r01 * v + r02 * w
+    out[1] = r10 * u + r11 * v + r12 * w
+    out[2] = r20 * u + r21 * v + r22 * w
+    out[3] = 0.5 * (qw * p + qy * r - qz * q)
+    out[4] = 0.5 * (qw * q + qz * p - qx * r)
+    out[5] = 0.5 * (qw * r + qx * q - qy * p)
+    out[6] = -0.5 * (qx * p + qy * q + qz * r)
+    m = mass[i]
+    gx, gy, gz = r_g[i, 0], r_g[i, 1], r_g[i, 2]
+    # C_RB(ν_r) ν_r, eq. 3.63: [m ω×v_r + m ω×(ω×r_g); m r_g×(ω×v_r) + ω×(I_o ω)]
+    wvx, wvy, wvz = _cross(p, q, r, ur, vr, wr)
+    wgx, wgy, wgz = _cross(p, q, r, gx, gy, gz)
+    wwgx, wwgy, wwgz = _cross(p, q, r, wgx, wgy, wgz)
+    Iwx = I_o[i, 0, 0] * p + I_o[i, 0, 1] * q + I_o[i, 0, 2] * r
+    Iwy = I_o[i, 1, 0] * p + I_o[i, 1, 1] * q + I_o[i, 1, 2] * r
+    Iwz = I_o[i, 2, 0] * p + I_o[i, 2, 1] * q + I_o[i, 2, 2] * r
+    gwvx, gwvy, gwvz = _cross(gx, gy, gz, wvx, wvy, wvz)
+    wIwx, wIwy, wIwz = _cross(p, q, r, Iwx, Iwy, Iwz)
+    c0 = m * (wvx + wwgx)
+    c1 = m * (wvy + wwgy)
+    c2 = m * (wvz + wwgz)
+    c3 = m * gwvx + wIwx
+    c4 = m * gwvy + wIwy
+    c5 = m * gwvz + wIwz
+    # C_A(ν_r) ν_r, m2c form eq. 6.43 with M_A = -diag(added): a = M_A11 v_r, b = M_A22 ω;
+    # C_A ν_r = [ω × a; v_r × a + ω × b]
+    ax, ay, az = -MA[i, 0] * ur, -MA[i, 1] * vr, -MA[i, 2] * wr
+    bx, by, bz = -MA[i, 3] * p, -MA[i, 4] * q, -MA[i, 5] * r
+    t0, t1, t2 = _cross(p, q, r, ax, ay, az)
+    s0, s1, s2 = _cross(ur, vr, wr, ax, ay, az)
+    k0, k1, k2 = _cross(p, q, r, bx, by, bz)
+    c0 += t0
+    c1 += t1
+    c2 += t2
+    c3 += s0 + k0
+    c4 += s1 + k1
+    c5 += s2 + k2
+    # -g(q), eq. 4.6: f_g = R^T [0,0,W], f_b = -R^T [0,0,B]
+    fgx, fgy, fgz = r20 * W[i], r21 * W[i], r22 * W[i]
+    fbx, fby, fbz = -r20 * B[i], -r21 * B[i], -r22 * B[i]
+    mgx, mgy, mgz = _cross(gx, gy, gz, fgx, fgy, fgz)
+    mbx, mby, mbz = _cross(r_b[i, 0], r_b[i, 1], r_b[i, 2], fbx, fby, fbz)
+    # Damping D(ν_r)ν_r (diagonal linear + quadratic, Fossen's signs <= 0).
+    nr0, nr1, nr2, nr3, nr4, nr5 = ur, vr, wr, p, q, r
+    h0 = (fgx + fbx) + (Dl[i, 0] + Dq[i, 0] * abs(nr0)) * nr0 - c0
+    h1 = (fgy + fby) + (Dl[i, 1] + Dq[i, 1] * abs(nr1)) * nr1 - c1
+    h2 = (fgz + fbz) + (Dl[i, 2] + Dq[i, 2] * abs(nr2)) * nr2 - c2
+    h3 = (mgx + mbx) + (Dl[i, 3] + Dq[i, 3] * abs(nr3)) * nr3 - c3
+    h4 = (mgy + mby) + (Dl[i, 4] + Dq[i, 4] * abs(nr4)) * nr4 - c4
+    h5 = (mgz + mbz) + (Dl[i, 5] + Dq[i, 5] * abs(nr5)) * nr5 - c5
+    # τ = T (s ⊙ f) and the rotor lag ḟ = (f_ss - f)/T_rotor
+    nt = T.shape[1]
+    inv_tau = 1.0 / tau_r[i]
+    for j in range(nt):
+        fj = x[13 + j] * ts[i, j]
+        h0 += T[0, j] * fj
+        h1 += T[1, j] * fj
+        h2 += T[2, j] * fj
+        h3 += T[3, j] * fj
+        h4 += T[4, j] * fj
+        h5 += T[5, j] * fj
+        out[13 + j] = (f_ss[j] - x[13 + j]) * inv_tau
+    # ν̇_r = M^-1 rhs;  ν̇ = ν̇_r + [-ω × ν_c; 0]
+    wcx, wcy, wcz = _cross(p, q, r, cx, cy, cz)
+    for k in range(6):
+        out[7 + k] = (M_inv[i, k, 0] * h0 + M_inv[i, k, 1] * h1 + M_inv[i, k, 2] * h2
+                      + M_inv[i, k, 3] * h3 + M_inv[i, k, 4] * h4 + M_inv[i, k, 5] * h5)
+    out[7] -= wcx
+    out[8] -= wcy
+    out[9] -= wcz
+
+
+@nb.njit(cache=True)
+def _rk4_one(x, f_ss, i, h, substeps, M_inv, mass, r_g, I_o, MA, Dl, Dq, W, B, r_b, T,
+             ts, tau_r, vc):
+    n = x.shape[0]
+    k1 = np.empty(n)
+    k2 = np.empty(n)
+    k3 = np.empty(n)
+    k4 = np.empty(n)
+    tmp = np.empty(n)
+    for _ in range(substeps):
+        _rhs(x, f_ss, i, M_inv, mass, r_g, I_o, MA, Dl, Dq, W, B, r_b, T, ts, tau_r, vc, k1)
+        for j in range(n):
+            tmp[j] = x[j] + 0.5 * h * k1[j]
+        _rhs(tmp, f_ss, i, M_inv, mass, r_g, I_o, MA, Dl, Dq, W, B, r_b, T, ts, tau_r, vc, k2)
+        for j in range(n):
+            tmp[j] = x[j] + 0.5 * h * k2[j]
+        _rhs(tmp, f_ss, i, M_inv, mass, r_g, I_o, MA, Dl, Dq, W, B, r_b, T, ts, tau_r, vc, k3)
+        for j in range(n):
+            tmp[j] = x[j] + h * k3[j]
+        _rhs(tmp, f_ss, i, M_inv, mass, r_g, I_o, MA, Dl, Dq, W, B, r_b, T, ts, tau_r, vc, k4)
+        for j in range(n):
+            x[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
+        qn = np.sqrt(x[3] ** 2 + x[4] ** 2 + x[5] ** 2 + x[6] ** 2)
+        for j in range(3, 7):
+            x[j] /= qn
+
+
+@nb.njit(cache=True, parallel=True)
+def _rk4_batch_parallel(x, f_ss, h, substeps, M_inv, mass, r_g, I_o, MA, Dl, Dq, W, B, r_b,
+                        T, ts, tau_r, vc):
+    for i in nb.prange(x.shape[0]):
+        _rk4_one(x[i], f_ss[i], i, h, substeps, M_inv, mass, r_g, I_o, MA, Dl, Dq, W, B,
+                 r_b, T, ts, tau_r, vc)
+
+
+@nb.njit(cache=True)
+def _rk4_batch_serial(x, f_ss, h, substeps, M_inv, mass, r_g, I_o, MA, Dl, Dq, W, B, r_b,
+                      T, ts, tau_r, vc):
+    for i in range(x.shape[0]):
+        _rk4_one(x[i], f_ss[i], i, h, substeps, M_inv, mass, r_g, I_o, MA, Dl, Dq, W, B,
+                 r_b, T, ts, tau_r, vc)
+
+
+@nb.njit(cache=True)
+def _rhs_batch(x, f_ss, M_inv, mass, r_g, I_o, MA, Dl, Dq, W, B, r_b, T, ts, tau_r, vc, out):
+    for i in range(x.shape[0]):
+        _rhs(x[i], f_ss[i], i, M_inv, mass, r_g, I_o, MA, Dl, Dq, W, B, r_b, T, ts, tau_r, vc,
+             out[i])
+
+
+_PARALLEL_MIN_BATCH = 32
+
+
+def _kernel_args(params: Params):
+    return (params.M_inv, params.mass, params.r_g, params.inertia_o, params.added_mass,
+            params.linear_damping, params.quadratic_damping, params.weight, params.buoyancy,
+            params.r_b, params.T, params.thrust_scale, params.rotor_time_constant,
+            params.current_ned)
+
+
+def steady_thrust(pwm_us: np.ndarray, params: Params) -> np.ndarray:
+    """f_ss: the measured T200 bollard thrust of each PWM (clamped to 1100-1900 µs)."""
+    return thrust_from_pwm(pwm_us, params.table)
+
+
+def derivative(state: SimState, pwm_us: np.ndarray, params: Params) -> np.ndarray:
+    """ẋ of every vehicle (module docstring) — used for the IMU's specific force."""
+    out = np.empty_like(state.x)
+    f_ss = np.ascontiguousarray(steady_thrust(pwm_us, params), dtype=float)
+    _rhs_batch(np.ascontiguousarray(state.x), f_ss, *_kernel_args(params), out)
+    return out
+
+
+def step(
+    state: SimState,
+    pwm_us: np.ndarray,
+    params: Params,
+    dt: float = CONTROL_PERIOD_S,
+    substeps: int = DEFAULT_SUBSTEPS,
+) -> SimState:
+    """Advance every vehicle by ``dt`` under PWM held constant (RK4, ``substeps`` steps).
+
+    ``pwm_us`` has shape (N, n_thrusters); values are clamped to 1100-1900 µs as an ESC
+    does, non-finite values stop that thruster.
+    """
+    x = np.array(state.x, dtype=float, order="C", copy=True)
+    pwm = np.asarray(pwm_us, dtype=float)
+    if pwm.shape != (x.shape[0], x.shape[1] - NUM_RIGID):
+        raise ValueError(
+            f"pwm_us has shape {pwm.shape}, expected {(x.shape[0], x.shape[1] - NUM_RIGID)}"
+        )
+    f_ss = np.ascontiguousarray(steady_thrust(pwm, params), dtype=float)
+    kernel = _rk4_batch_parallel if x.shape[0] >= _PARALLEL_MIN_BATCH else _rk4_batch_serial
+    kernel(x, f_ss, dt / substeps, substeps, *_kernel_args(params))
+    return SimState(x=x, t=state.t + dt)
+
+
+def kinetic_energy(state: SimState, params: Params) -> np.ndarray:
+    """½ νᵀ M ν per vehicle (Fossen 2021, eq. 3.? — conserved when D = 0 and τ = 0)."""
+    M = np.linalg.inv(params.M_inv)
+    nu = state.nu
+    return 0.5 * np.einsum("ni,nij,nj->n", nu, M, nu)

@@ -1,0 +1,69 @@
+"""Shared fixtures: a private LCM URL per test and real child processes."""
+
+from __future__ import annotations
+
+import os
+import random
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+PYTHON = sys.executable
+
+
+@pytest.fixture
+def lcm_url() -> str:
+    """A multicast URL of this test's own (random group and port, ttl 0)."""
+    group = f"239.255.{random.randint(1, 254)}.{random.randint(1, 254)}"
+    return f"udpm://{group}:{random.randint(20000, 60000)}?ttl=0"
+
+
+class Procs:
+    """Starts node processes and makes sure none outlives the test."""
+
+    def __init__(self):
+        self.procs: list[subprocess.Popen] = []
+
+    def start(self, *args: str, stdout=subprocess.PIPE, stderr=subprocess.PIPE, **kw):
+        env = dict(os.environ, PYTHONUNBUFFERED="1")
+        env.update(kw.pop("env", {}))
+        p = subprocess.Popen([*args], stdout=stdout, stderr=stderr, cwd=kw.pop("cwd", ROOT),
+                             env=env, text=True, start_new_session=True, **kw)
+        self.procs.append(p)
+        return p
+
+    def python(self, *args: str, **kw):
+        return self.start(PYTHON, *args, **kw)
+
+    def stop_all(self):
+        for p in self.procs:
+            if p.poll() is None:
+                try:
+                    os.killpg(p.pid, signal.SIGINT)
+                except ProcessLookupError:
+                    pass
+        deadline = time.monotonic() + 5
+        for p in self.procs:
+            try:
+                p.wait(timeout=max(0.1, deadline - time.monotonic()))
+            except subprocess.TimeoutExpired:
+                os.killpg(p.pid, signal.SIGKILL)
+                p.wait()
+
+
+@pytest.fixture
+def procs():
+    p = Procs()
+    yield p
+    p.stop_all()
+
+
+def run_cli(*args: str, timeout: float = 60, **kw) -> subprocess.CompletedProcess:
+    """Run a tool to completion, capturing output."""
+    return subprocess.run([PYTHON, *args], capture_output=True, text=True, timeout=timeout,
+                          cwd=kw.pop("cwd", ROOT), **kw)
