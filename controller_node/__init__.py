@@ -1,0 +1,1 @@
+"""controller_node: navigation, cascaded PID with thrust allocation, TQC policies."""

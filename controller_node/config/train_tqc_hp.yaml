@@ -1,0 +1,25 @@
+# TQC-HP: the paper's reward (Table I), our fast-CPU settings (README, "TQC").
+name: tqc-hp
+algo: tqc
+seed: 1
+n_envs: 16
+total_env_steps: 480000
+gradient_steps: 4          # per batched env step of 16 envs: update-to-data ratio 0.25
+batch_size: 256
+learning_rate: 0.001
+buffer_size: 1000000
+learning_starts: 10000
+gamma: 0.99
+tau: 0.01
+net_arch: [128, 128]
+torch_threads: 1
+checkpoint_every: 50000
+log_every: 10000
+top_quantiles_to_drop_per_net: 2
+n_quantiles: 25
+n_critics: 2
+env:
+  reward: tqc-hp
+  reward_scale: 0.1        # constant positive rescaling of eq. 5 (keeps Q values O(100))
+  start_distribution: wide
+  domain_randomization: false

@@ -1,0 +1,205 @@
+"""Gymnasium environment and batched SB3 VecEnv over the simulator's batched core.
+
+Both drive ``sim_node.core.step`` — the same dynamics that sim_node runs — and use
+:mod:`controller_node.task` for observation and reward. ``AUVVecEnv`` steps all N
+environments in one call of the compiled core (no Python loop over environments).
+
+Episodes: 800 steps of 50 ms (40 s) and no other termination: the episode ends by
+time limit only (reported as truncation, ``TimeLimit.truncated`` for SB3), so the
+critic bootstraps through it, as the paper's fixed-length episodes require.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import gymnasium as gym
+import numpy as np
+from stable_baselines3.common.vec_env import VecEnv
+
+from auvstack import DEFAULT_GOAL_POSITION
+from auvstack.vehicle import Vehicle, load_vehicle, rigid_body_mass_matrix
+from controller_node import task
+from sim_node import core
+
+EPISODE_STEPS = 800
+
+
+@dataclass
+class EnvConfig:
+    """Options of the training environment (all documented in README, 'TQC')."""
+
+    vehicle: str = "mola"
+    reward: str = "tqc-hp"  # key of task.REWARDS
+    reward_scale: float = 1.0
+    start_distribution: str = "wide"  # 'paper' or 'wide' (task.START_DISTRIBUTIONS)
+    episode_steps: int = EPISODE_STEPS
+    domain_randomization: bool = False
+    randomization: dict = field(default_factory=lambda: {
+        "mass": 0.1, "buoyancy": 0.01, "damping": 0.2, "thrust": 0.15})
+    goal: tuple = DEFAULT_GOAL_POSITION
+
+    def validate(self) -> None:
+        if self.reward not in task.REWARDS:
+            raise ValueError(f"reward '{self.reward}' unknown; choose {list(task.REWARDS)}")
+        if self.start_distribution not in task.START_DISTRIBUTIONS:
+            raise ValueError(f"start_distribution '{self.start_distribution}' unknown; "
+                             f"choose {list(task.START_DISTRIBUTIONS)}")
+        if self.episode_steps < 1 or self.reward_scale <= 0:
+            raise ValueError("episode_steps must be >= 1 and reward_scale > 0")
+
+
+def _randomize(params: core.Params, vehicle: Vehicle, idx: np.ndarray, rng, spread: dict):
+    """Resample mass, buoyancy, damping and thruster strength of envs ``idx`` in place."""
+    k = len(idx)
+    ms = 1 + rng.uniform(-spread["mass"], spread["mass"], k)
+    params.mass[idx] = vehicle.mass * ms
+    params.weight[idx] = vehicle.weight * ms
+    params.buoyancy[idx] = vehicle.buoyancy * (1 + rng.uniform(-spread["buoyancy"],
+                                                               spread["buoyancy"], k))
+    ds = 1 + rng.uniform(-spread["damping"], spread["damping"], k)
+    params.linear_damping[idx] = vehicle.linear_damping * ds[:, None]
+    params.quadratic_damping[idx] = vehicle.quadratic_damping * ds[:, None]
+    params.thrust_scale[idx] = 1 + rng.uniform(-spread["thrust"], spread["thrust"],
+                                               (k, vehicle.num_thrusters))
+    M_A = -np.diag(vehicle.added_mass)
+    for j, i in enumerate(idx):
+        M_rb = rigid_body_mass_matrix(vehicle.mass * ms[j], vehicle.r_g, vehicle.inertia_cg * ms[j])
+        params.M_inv[i] = np.linalg.inv(M_rb + M_A)
+        params.inertia_o[i] = M_rb[3:, 3:]
+
+
+class AUVBatch:
+    """N environments as arrays; the shared engine of the VecEnv and the gym Env."""
+
+    def __init__(self, n: int, config: EnvConfig, seed: int | None = None):
+        config.validate()
+        self.n = n
+        self.config = config
+        self.vehicle = load_vehicle(config.vehicle)
+        self.params = core.make_params(self.vehicle, n)
+        self.weights = task.REWARDS[config.reward]
+        self.sampler = task.START_DISTRIBUTIONS[config.start_distribution]
+        self.rng = np.random.default_rng(seed)
+        self.goal = np.asarray(config.goal, dtype=float)
+        self.state = core.initial_state(np.tile(self.goal, (n, 1)), np.tile([0, 0, 0, 1.0], (n, 1)))
+        self.prev_action = np.zeros((n, task.ACT_DIM))
+        self.steps = np.zeros(n, dtype=int)
+        self.episode_return = np.zeros(n)
+
+    def reset_indices(self, idx: np.ndarray) -> None:
+        if len(idx) == 0:
+            return
+        pos, q = self.sampler(self.rng, len(idx), self.goal)
+        x = self.state.x.copy()
+        x[idx] = 0.0
+        x[idx, 0:3] = pos
+        x[idx, 3:7] = q
+        self.state = core.SimState(x=x, t=self.state.t)
+        self.prev_action[idx] = 0.0
+        self.steps[idx] = 0
+        self.episode_return[idx] = 0.0
+        if self.config.domain_randomization:
+            _randomize(self.params, self.vehicle, np.asarray(idx), self.rng,
+                       self.config.randomization)
+
+    def observe(self) -> np.ndarray:
+        s = self.state
+        return task.observation(s.position, s.quaternion, s.nu, self.prev_action, self.goal,
+                                task.GOAL_QUATERNION)
+
+    def step(self, action: np.ndarray):
+        action = np.clip(np.asarray(action, dtype=float).reshape(self.n, task.ACT_DIM), -1, 1)
+        self.state = core.step(self.state, task.action_to_pwm(action), self.params)
+        e_p, e_theta = task.pose_error(self.state.position, self.state.quaternion, self.goal,
+                                       task.GOAL_QUATERNION)
+        r = task.reward(e_p, e_theta, action, self.prev_action, self.weights,
+                        self.config.reward_scale)
+        self.prev_action = action
+        self.steps += 1
+        self.episode_return += r
+        truncated = self.steps >= self.config.episode_steps
+        return r.astype(np.float32), truncated
+
+
+class AUVVecEnv(VecEnv):
+    """SB3 VecEnv: all N environments advance in one call of the batched core.
+
+    Finished environments reset automatically; their last observation is in
+    ``info['terminal_observation']`` and ``info['TimeLimit.truncated']`` is True.
+    """
+
+    def __init__(self, n: int, config: EnvConfig | None = None, seed: int | None = None):
+        self.batch = AUVBatch(n, config or EnvConfig(), seed)
+        obs_space = gym.spaces.Box(-1.0, 1.0, (task.OBS_DIM,), dtype=np.float32)
+        act_space = gym.spaces.Box(-1.0, 1.0, (task.ACT_DIM,), dtype=np.float32)
+        super().__init__(n, obs_space, act_space)
+        self._actions = None
+
+    def reset(self):
+        seed = self._seeds[0] if self._seeds and self._seeds[0] is not None else None
+        if seed is not None:
+            self.batch.rng = np.random.default_rng(seed)
+        self._reset_seeds()
+        self.batch.reset_indices(np.arange(self.num_envs))
+        return self.batch.observe()
+
+    def step_async(self, actions: np.ndarray) -> None:
+        self._actions = actions
+
+    def step_wait(self):
+        rewards, truncated = self.batch.step(self._actions)
+        obs = self.batch.observe()
+        dones = truncated.copy()
+        infos: list[dict] = [{} for _ in range(self.num_envs)]
+        done_idx = np.flatnonzero(dones)
+        for i in done_idx:
+            infos[i] = {
+                "terminal_observation": obs[i].copy(),
+                "TimeLimit.truncated": True,
+                "episode": {"r": float(self.batch.episode_return[i]),
+                            "l": int(self.batch.steps[i])},
+            }
+        if len(done_idx):
+            self.batch.reset_indices(done_idx)
+            obs[done_idx] = self.batch.observe()[done_idx]
+        return obs, rewards, dones, infos
+
+    def close(self) -> None:
+        pass
+
+    def get_attr(self, attr_name, indices=None):
+        return [getattr(self, attr_name) for _ in self._get_indices(indices)]
+
+    def set_attr(self, attr_name, value, indices=None):
+        setattr(self, attr_name, value)
+
+    def env_method(self, method_name, *method_args, indices=None, **method_kwargs):
+        return [getattr(self, method_name)(*method_args, **method_kwargs)
+                for _ in self._get_indices(indices)]
+
+    def env_is_wrapped(self, wrapper_class, indices=None):
+        return [False for _ in self._get_indices(indices)]
+
+
+class AUVEnv(gym.Env):
+    """Single-vehicle gymnasium environment (passes ``gymnasium.utils.env_checker``)."""
+
+    metadata = {"render_modes": []}
+
+    def __init__(self, config: EnvConfig | None = None):
+        self.config = config or EnvConfig()
+        self.batch = AUVBatch(1, self.config)
+        self.observation_space = gym.spaces.Box(-1.0, 1.0, (task.OBS_DIM,), dtype=np.float32)
+        self.action_space = gym.spaces.Box(-1.0, 1.0, (task.ACT_DIM,), dtype=np.float32)
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        if seed is not None:
+            self.batch.rng = np.random.default_rng(seed)
+        self.batch.reset_indices(np.arange(1))
+        return self.batch.observe()[0], {}
+
+    def step(self, action):
+        r, truncated = self.batch.step(np.asarray(action)[None, :])
+        return self.batch.observe()[0], float(r[0]), False, bool(truncated[0]), {}

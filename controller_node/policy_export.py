@@ -1,0 +1,105 @@
+"""Weights-only TQC/SAC/TD3 actor: export to safetensors and run with numpy alone.
+
+The deterministic action of an SB3 squashed-Gaussian actor (TQC, SAC) is
+``tanh(mu(latent_pi(obs)))``; of TD3's actor ``tanh(Linear(...))`` as the last layer.
+Both are an MLP with ReLU hidden layers and a tanh output, which is all this module
+stores: ``layers.{i}.weight`` / ``layers.{i}.bias`` plus a JSON metadata string.
+Loading never unpickles anything (safetensors holds only tensors and strings).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+from safetensors.numpy import load_file, save_file
+
+from auvstack.errors import ConfigError
+from controller_node import task
+
+FORMAT = "mola-mlp-policy-v1"
+
+
+def actor_layers(model) -> list[tuple[np.ndarray, np.ndarray]]:
+    """(W, b) of each Linear layer of an SB3 actor, in order, as numpy."""
+    import torch.nn as nn
+
+    actor = model.actor if hasattr(model, "actor") else model.policy.actor
+    if hasattr(actor, "latent_pi"):  # TQC / SAC
+        modules = list(actor.latent_pi) + [actor.mu]
+    else:  # TD3: actor.mu is Sequential(..., Tanh)
+        modules = list(actor.mu)
+    linears = [m for m in modules if isinstance(m, nn.Linear)]
+    for m in modules:
+        if not isinstance(m, (nn.Linear, nn.ReLU, nn.Tanh, nn.Identity)):
+            raise ValueError(f"cannot export actor layer {type(m).__name__}")
+    return [(m.weight.detach().cpu().numpy().astype(np.float32),
+             m.bias.detach().cpu().numpy().astype(np.float32)) for m in linears]
+
+
+def export(model, path: str | Path, metadata: dict) -> Path:
+    path = Path(path)
+    tensors = {}
+    for i, (w, b) in enumerate(actor_layers(model)):
+        tensors[f"layers.{i}.weight"] = w
+        tensors[f"layers.{i}.bias"] = b
+    meta = {"format": FORMAT, "metadata": json.dumps(metadata, sort_keys=True)}
+    path.parent.mkdir(parents=True, exist_ok=True)
+    save_file(tensors, str(path), metadata=meta)
+    return path
+
+
+class MLPPolicy:
+    """A deterministic policy: obs (N, 20) -> action (N, 8) in [-1, 1], numpy only."""
+
+    def __init__(self, layers: list[tuple[np.ndarray, np.ndarray]], metadata: dict | None = None,
+                 source: str = "<memory>"):
+        self.layers = [(w.astype(np.float64), b.astype(np.float64)) for w, b in layers]
+        self.metadata = metadata or {}
+        self.source = source
+        if self.layers[0][0].shape[1] != task.OBS_DIM:
+            raise ConfigError(f"model expects {self.layers[0][0].shape[1]} observations, "
+                              f"the task has {task.OBS_DIM}", source=source)
+        if self.layers[-1][0].shape[0] != task.ACT_DIM:
+            raise ConfigError(f"model outputs {self.layers[-1][0].shape[0]} actions, "
+                              f"the vehicle has {task.ACT_DIM} thrusters", source=source)
+
+    @classmethod
+    def load(cls, path: str | Path) -> MLPPolicy:
+        path = Path(path)
+        if not path.is_file():
+            raise ConfigError("model file not found", source=str(path))
+        try:
+            tensors = load_file(str(path))
+            from safetensors import safe_open
+
+            with safe_open(str(path), framework="numpy") as f:
+                meta = f.metadata() or {}
+        except Exception as err:
+            raise ConfigError(f"not a readable safetensors policy ({err})", source=str(path)) \
+                from err
+        if meta.get("format") != FORMAT:
+            raise ConfigError(f"format is {meta.get('format')!r}, expected {FORMAT!r}",
+                              source=str(path))
+        layers = []
+        i = 0
+        while f"layers.{i}.weight" in tensors:
+            w, b = tensors[f"layers.{i}.weight"], tensors[f"layers.{i}.bias"]
+            if w.ndim != 2 or b.shape != (w.shape[0],) or (layers and layers[-1][0].shape[0]
+                                                          != w.shape[1]):
+                raise ConfigError(f"layer {i} has inconsistent shapes", source=str(path))
+            if not (np.all(np.isfinite(w)) and np.all(np.isfinite(b))):
+                raise ConfigError(f"layer {i} holds non-finite weights", source=str(path))
+            layers.append((w, b))
+            i += 1
+        if not layers:
+            raise ConfigError("no layers in model file", source=str(path))
+        return cls(layers, json.loads(meta.get("metadata", "{}")), str(path))
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        h = np.atleast_2d(np.asarray(obs, dtype=np.float64))
+        for w, b in self.layers[:-1]:
+            h = np.maximum(h @ w.T + b, 0.0)
+        w, b = self.layers[-1]
+        return np.tanh(h @ w.T + b)

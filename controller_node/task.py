@@ -1,0 +1,134 @@
+"""The paper's control task: 20-dim observation, 8-dim action, reward (Table I).
+
+One module, shared by the training environment and controller_node's inference, so
+the policy sees exactly the same numbers on the vehicle as in training.
+
+Observation (Boré et al., eq. for s(t)), every entry clipped to [-1, 1]::
+
+    s = [e_x, e_y, e_z] / POSITION_SCALE          position error in NED (eq. 1), m
+        [θ_x, θ_y, θ_z] / π                       e_θ = vee(log(Rᵀ R_d)) (eqs. 2-3)
+        [u, v, w] / LINEAR_SPEED_SCALE            body linear velocity, m/s
+        [p, q, r] / ANGULAR_RATE_SCALE            body angular rate, rad/s
+        a(t-1)                                    previous action, 8 values
+
+Action a ∈ [-1, 1]⁸ → PWM = 1500 + 400·a µs (eq. for a(t)).
+
+Reward (eqs. 5a-5e), α_i <= 0 from Table I, T_i the normalised thruster commands::
+
+    r = α1|e_x| + α2|e_y| + α3|e_z| + α4 θ + α5 Σ|T_i^t − T_i^{t−1}| + α6 Σ|T_i^t|
+
+multiplied by a documented positive constant ``reward_scale`` (1 = the paper's).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from auvstack import DEFAULT_GOAL_POSITION
+from auvstack.rotations import attitude_error, euler_to_quat
+
+OBS_DIM = 20
+ACT_DIM = 8
+POSITION_SCALE = 10.0  # m: the 729-grid's largest error (5, 5, 2) m stays inside ±1
+LINEAR_SPEED_SCALE = 2.0  # m/s
+ANGULAR_RATE_SCALE = np.pi  # rad/s
+PWM_CENTER = 1500.0
+PWM_HALF_RANGE = 400.0
+
+GOAL_QUATERNION = np.array([0.0, 0.0, 0.0, 1.0])  # level, heading north
+
+
+@dataclass(frozen=True)
+class RewardWeights:
+    """α1..α6 of the paper's eq. 5 (Table I)."""
+
+    alpha: tuple[float, float, float, float, float, float]
+
+    def __post_init__(self):
+        if len(self.alpha) != 6 or any(a > 0 for a in self.alpha):
+            raise ValueError(f"reward weights must be six values <= 0, got {self.alpha}")
+
+
+TQC_HP = RewardWeights((-4.0, -4.0, -3.0, -1.8, -1.0, 0.0))
+TQC_EA = RewardWeights((-4.0, -4.0, -3.0, -1.7, -0.8, -0.3))
+REWARDS = {"tqc-hp": TQC_HP, "tqc-ea": TQC_EA}
+
+
+def action_to_pwm(action: np.ndarray) -> np.ndarray:
+    """PWM (µs) = 1500 + 400·a, a clipped to [-1, 1]."""
+    return PWM_CENTER + PWM_HALF_RANGE * np.clip(action, -1.0, 1.0)
+
+
+def pwm_to_action(pwm_us: np.ndarray) -> np.ndarray:
+    return np.clip((np.asarray(pwm_us, dtype=float) - PWM_CENTER) / PWM_HALF_RANGE, -1.0, 1.0)
+
+
+def pose_error(position, quaternion, goal_position, goal_quaternion):
+    """(e_p in NED, e_θ) — the paper's eqs. 1-3, batched."""
+    e_p = np.asarray(position, dtype=float) - np.asarray(goal_position, dtype=float)
+    e_theta = attitude_error(quaternion, np.broadcast_to(goal_quaternion, np.shape(quaternion)))
+    return e_p, e_theta
+
+
+def observation(position, quaternion, nu, prev_action, goal_position=DEFAULT_GOAL_POSITION,
+                goal_quaternion=GOAL_QUATERNION) -> np.ndarray:
+    """The 20-dim observation (module docstring), shape (N, 20), float32, in [-1, 1]."""
+    e_p, e_theta = pose_error(position, quaternion, goal_position, goal_quaternion)
+    nu = np.asarray(nu, dtype=float)
+    obs = np.concatenate(
+        [
+            e_p / POSITION_SCALE,
+            e_theta / np.pi,
+            nu[..., :3] / LINEAR_SPEED_SCALE,
+            nu[..., 3:] / ANGULAR_RATE_SCALE,
+            np.asarray(prev_action, dtype=float),
+        ],
+        axis=-1,
+    )
+    return np.clip(obs, -1.0, 1.0).astype(np.float32)
+
+
+def reward(e_p: np.ndarray, e_theta: np.ndarray, action: np.ndarray, prev_action: np.ndarray,
+           weights: RewardWeights, scale: float = 1.0) -> np.ndarray:
+    """The paper's reward r = r1 + r2 + r3 + r4 (eqs. 5a-5e), batched, times ``scale``."""
+    a1, a2, a3, a4, a5, a6 = weights.alpha
+    r1 = a1 * np.abs(e_p[..., 0]) + a2 * np.abs(e_p[..., 1]) + a3 * np.abs(e_p[..., 2])
+    r2 = a4 * np.linalg.norm(e_theta, axis=-1)
+    r3 = a5 * np.sum(np.abs(action - prev_action), axis=-1)
+    r4 = a6 * np.sum(np.abs(action), axis=-1)
+    return scale * (r1 + r2 + r3 + r4)
+
+
+# --- start distributions -------------------------------------------------------------
+
+
+def sample_starts_paper(rng: np.random.Generator, n: int, goal=DEFAULT_GOAL_POSITION):
+    """The paper's training starts, as we read them: position uniform in the cube of
+    side 6 m centred on the goal, outside the cube of side 3 m (rejection sampling);
+    attitude uniform over SO(3) ("without restriction in orientation")."""
+    goal = np.asarray(goal, dtype=float)
+    out = np.empty((0, 3))
+    while len(out) < n:
+        cand = rng.uniform(-3.0, 3.0, size=(2 * n, 3))
+        keep = np.max(np.abs(cand), axis=1) > 1.5
+        out = np.concatenate([out, cand[keep]])
+    pos = goal + out[:n]
+    q = rng.normal(size=(n, 4))
+    q /= np.linalg.norm(q, axis=1, keepdims=True)
+    return pos, q
+
+
+def sample_starts_wide(rng: np.random.Generator, n: int, goal=DEFAULT_GOAL_POSITION):
+    """Starts covering the 729-episode evaluation grid: x, y within ±5 m of the goal,
+    z in 2-6 m, roll, pitch and yaw each uniform in [-π/2, π/2]."""
+    goal = np.asarray(goal, dtype=float)
+    pos = np.column_stack([
+        goal[0] + rng.uniform(-5, 5, n), goal[1] + rng.uniform(-5, 5, n), rng.uniform(2, 6, n)
+    ])
+    rpy = rng.uniform(-np.pi / 2, np.pi / 2, size=(n, 3))
+    return pos, euler_to_quat(rpy[:, 0], rpy[:, 1], rpy[:, 2])
+
+
+START_DISTRIBUTIONS = {"paper": sample_starts_paper, "wide": sample_starts_wide}

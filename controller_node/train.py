@@ -1,0 +1,209 @@
+"""Train TQC (or SAC / TD3 for the paper's Fig. 2) on the batched AUV environment.
+
+    python -m controller_node.train --config controller_node/config/train_tqc_hp.yaml
+        [--resume] [--total-steps N] [--out DIR]
+
+Writes to ``runs/<name>/``: ``progress.csv`` (episode reward, losses per log
+interval), checkpoints (model + replay buffer, for ``--resume``), and at the end the
+weights-only export ``policy.safetensors`` with ``meta.json`` (config, seed, steps,
+wall time, git commit). A progress line with ETA goes to stderr.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import subprocess
+import sys
+import time
+from collections import deque
+from pathlib import Path
+
+import numpy as np
+
+from auvstack.cli import OneLineArgumentParser, run_main
+from auvstack.config import Checker, load_yaml
+from auvstack.errors import ConfigError
+from controller_node import policy_export
+from controller_node.env import AUVVecEnv, EnvConfig
+
+ROOT = Path(__file__).resolve().parent.parent
+_KEYS = {"name", "algo", "seed", "n_envs", "total_env_steps", "gradient_steps", "batch_size",
+         "learning_rate", "buffer_size", "learning_starts", "gamma", "tau", "net_arch",
+         "torch_threads", "checkpoint_every", "log_every", "env"}
+_OPTIONAL = {"top_quantiles_to_drop_per_net", "n_quantiles", "n_critics", "ent_coef"}
+_ENV_KEYS = {"reward", "reward_scale", "start_distribution", "domain_randomization"}
+
+
+def load_config(path: str) -> dict:
+    raw = load_yaml(path)
+    c = Checker(path)
+    c.keys(raw, "", _KEYS, _OPTIONAL)
+    if raw["algo"] not in ("tqc", "sac", "td3"):
+        c.fail("algo", "must be tqc, sac or td3")
+    for k in ("seed", "n_envs", "total_env_steps", "gradient_steps", "batch_size",
+              "buffer_size", "learning_starts", "torch_threads", "checkpoint_every", "log_every"):
+        if not isinstance(raw[k], int) or raw[k] < 0:
+            c.fail(k, "must be a non-negative integer")
+    for k in ("learning_rate", "gamma", "tau"):
+        c.number(raw[k], k, positive=True)
+    if not isinstance(raw["net_arch"], list) or not all(isinstance(x, int) and x > 0
+                                                        for x in raw["net_arch"]):
+        c.fail("net_arch", "must be a list of positive layer widths")
+    c.keys(raw["env"], "env", set(), _ENV_KEYS)
+    return raw
+
+
+def git_commit() -> str:
+    try:
+        return subprocess.run(["git", "rev-parse", "HEAD"], cwd=ROOT, capture_output=True,
+                              text=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
+def make_model(cfg: dict, env, tensorboard_dir: str | None):
+    import torch
+    from sb3_contrib import TQC
+    from stable_baselines3 import SAC, TD3
+
+    torch.set_num_threads(max(1, cfg["torch_threads"]))
+    common = dict(
+        learning_rate=cfg["learning_rate"], buffer_size=cfg["buffer_size"],
+        learning_starts=cfg["learning_starts"], batch_size=cfg["batch_size"],
+        tau=cfg["tau"], gamma=cfg["gamma"], train_freq=1, gradient_steps=cfg["gradient_steps"],
+        policy_kwargs=dict(net_arch=list(cfg["net_arch"])), seed=cfg["seed"], verbose=0,
+        tensorboard_log=tensorboard_dir, device="cpu",
+    )
+    if cfg["algo"] == "tqc":
+        pk = common["policy_kwargs"]
+        pk["n_quantiles"] = cfg.get("n_quantiles", 25)
+        pk["n_critics"] = cfg.get("n_critics", 2)
+        return TQC("MlpPolicy", env, top_quantiles_to_drop_per_net=cfg.get(
+            "top_quantiles_to_drop_per_net", 2), ent_coef=cfg.get("ent_coef", "auto"), **common)
+    if cfg["algo"] == "sac":
+        return SAC("MlpPolicy", env, ent_coef=cfg.get("ent_coef", "auto"), **common)
+    return TD3("MlpPolicy", env, **common)
+
+
+def build_callback(cfg: dict, out: Path, total: int, start_steps: int):
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    class ProgressCSV(BaseCallback):
+        """Episode rewards and losses to CSV; checkpoints; a progress line with ETA."""
+
+        def __init__(self):
+            super().__init__()
+            self.rewards = deque(maxlen=100)
+            self.t0 = time.time()
+            self.last_log = 0
+            self.last_ckpt = start_steps
+            path = out / "progress.csv"
+            new = not path.exists()
+            self.file = path.open("a", newline="")
+            self.writer = csv.writer(self.file)
+            if new:
+                self.writer.writerow(["env_steps", "wall_s", "episodes", "ep_reward_mean100",
+                                      "ep_reward_last", "critic_loss", "actor_loss", "ent_coef"])
+            self.episodes = 0
+
+        def _on_step(self) -> bool:
+            for info in self.locals.get("infos", []):
+                ep = info.get("episode")
+                if ep:
+                    self.rewards.append(ep["r"])
+                    self.episodes += 1
+                    last = ep["r"]
+                    vals = self.model.logger.name_to_value
+                    self.writer.writerow([
+                        self.num_timesteps, round(time.time() - self.t0, 1), self.episodes,
+                        float(np.mean(self.rewards)), last, vals.get("train/critic_loss", ""),
+                        vals.get("train/actor_loss", ""), vals.get("train/ent_coef", "")])
+            steps = self.num_timesteps
+            if steps - self.last_log >= cfg["log_every"]:
+                self.last_log = steps
+                self.file.flush()
+                done = steps - start_steps
+                rate = done / max(1e-9, time.time() - self.t0)
+                eta = (total - steps) / max(rate, 1e-9)
+                mean = np.mean(self.rewards) if self.rewards else float("nan")
+                sys.stderr.write(f"[{cfg['name']}] {steps}/{total} env steps "
+                                 f"({100 * steps / total:.1f}%) {rate:.0f} steps/s "
+                                 f"ETA {eta / 60:.1f} min  reward(100) {mean:.1f}\n")
+                sys.stderr.flush()
+            if cfg["checkpoint_every"] and steps - self.last_ckpt >= cfg["checkpoint_every"]:
+                self.last_ckpt = steps
+                self.model.save(out / "checkpoint.zip")
+                self.model.save_replay_buffer(out / "replay_buffer.pkl")
+                (out / "checkpoint.json").write_text(json.dumps({"env_steps": steps}))
+            return True
+
+        def _on_training_end(self) -> None:
+            self.file.close()
+
+    return ProgressCSV()
+
+
+def train(cfg: dict, out: Path, resume: bool = False) -> Path:
+    from sb3_contrib import TQC
+    from stable_baselines3 import SAC, TD3
+
+    out.mkdir(parents=True, exist_ok=True)
+    env_cfg = EnvConfig(**cfg["env"])
+    env = AUVVecEnv(cfg["n_envs"], env_cfg, seed=cfg["seed"])
+    env.seed(cfg["seed"])
+    try:
+        import tensorboard  # noqa: F401
+
+        tb = str(out / "tb")
+    except ImportError:
+        tb = None
+    start = 0
+    ckpt = out / "checkpoint.zip"
+    if resume and ckpt.exists():
+        cls = {"tqc": TQC, "sac": SAC, "td3": TD3}[cfg["algo"]]
+        model = cls.load(ckpt, env=env, device="cpu")
+        model.load_replay_buffer(out / "replay_buffer.pkl")
+        start = int(json.loads((out / "checkpoint.json").read_text())["env_steps"])
+        sys.stderr.write(f"resuming {cfg['name']} from {start} env steps\n")
+    else:
+        model = make_model(cfg, env, tb)
+    total = cfg["total_env_steps"]
+    t0 = time.time()
+    model.learn(total_timesteps=total - start, callback=build_callback(cfg, out, total, start),
+                reset_num_timesteps=not resume)
+    wall = time.time() - t0
+    model.save(out / "final_model.zip")
+    meta = {
+        "name": cfg["name"], "algo": cfg["algo"], "config": cfg, "seed": cfg["seed"],
+        "env_steps": total, "gradient_steps": int(model._n_updates),
+        "wall_time_s": round(wall, 1), "git_commit": git_commit(),
+    }
+    policy_export.export(model, out / "policy.safetensors", meta)
+    (out / "meta.json").write_text(json.dumps(meta, indent=2, sort_keys=True))
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = OneLineArgumentParser(prog="controller_node.train", description=__doc__)
+    parser.add_argument("--config", required=True)
+    parser.add_argument("--resume", action="store_true")
+    parser.add_argument("--total-steps", type=int, default=None)
+    parser.add_argument("--out", default=None)
+    args = parser.parse_args(argv)
+
+    def body():
+        cfg = load_config(args.config)
+        if args.total_steps is not None:
+            if args.total_steps < 1:
+                raise ConfigError("--total-steps must be positive")
+            cfg["total_env_steps"] = args.total_steps
+        out = Path(args.out) if args.out else ROOT / "runs" / cfg["name"]
+        train(cfg, out, args.resume)
+        print(f"trained {cfg['name']}: {out / 'policy.safetensors'}")
+
+    return run_main("controller_node.train", body)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
