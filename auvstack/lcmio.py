@@ -85,6 +85,14 @@ def open_lcm(url: str | None, prog: str):
     return lc
 
 
+def handle(lc, timeout_ms: int) -> None:
+    """lc.handle_timeout that survives a signal arriving during the wait (EINTR)."""
+    try:
+        lc.handle_timeout(max(0, int(timeout_ms)))
+    except OSError:
+        pass  # interrupted by a signal; the caller's loop checks whether to stop
+
+
 def now_us() -> int:
     """Epoch time in microseconds (header timestamps outside lockstep)."""
     return time.time_ns() // 1000

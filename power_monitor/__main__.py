@@ -1,0 +1,113 @@
+"""python -m power_monitor: T200 power from PWM, live on LCM, from a log, or fit.
+
+    python -m power_monitor [--voltage 16] [--mode polynomial|table]   live
+    python -m power_monitor --log FILE                                  energy report
+    python -m power_monitor fit --voltage 16                            fit + report + PNG
+"""
+
+from __future__ import annotations
+
+import json
+import signal
+import sys
+
+from auvstack.cli import OneLineArgumentParser, add_lcm_arguments, run_main
+from auvstack.errors import ConfigError
+
+PROG = "power_monitor"
+
+
+def do_fit(voltage: float, plot: bool = True) -> dict:
+    from auvstack.t200 import load_table
+    from power_monitor.model import fit, fit_path, fit_report, save_fit
+
+    if voltage not in (10, 12, 14, 16, 18, 20):
+        raise ConfigError(f"--voltage {voltage}: measured tables are 10, 12, 14, 16, 18, 20 V")
+    table = load_table(voltage)
+    pf = fit(table)
+    report = fit_report(pf, table)
+    path = fit_path(voltage)
+    save_fit(pf, report, path)
+    print(f"T200 {voltage:g} V: dead band {pf.dead_band[0]:.0f}-{pf.dead_band[1]:.0f} µs = 0 W; "
+          f"RMSE {report['rmse_w']:.2f} W, max error {report['max_error_w']:.2f} W at "
+          f"{report['max_error_at_pwm_us']:.0f} µs over {report['points']} points -> {path}")
+    if plot:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        import numpy as np
+
+        grid = np.arange(1100, 1901)
+        fig, ax = plt.subplots(figsize=(7, 4))
+        ax.plot(table.pwm_us, table.power_w, ".", label="measured (Blue Robotics 2019)")
+        ax.plot(grid, pf.watts(grid), "-", label="4th-order fit per half")
+        ax.set_xlabel("PWM (µs)")
+        ax.set_ylabel("electrical power (W)")
+        ax.set_title(f"T200 at {voltage:g} V: RMSE {report['rmse_w']:.2f} W, "
+                     f"max {report['max_error_w']:.1f} W")
+        ax.legend()
+        ax.grid(alpha=0.3)
+        png = path.with_suffix(".png")
+        fig.tight_layout()
+        fig.savefig(png, dpi=110)
+        plt.close(fig)
+        print(f"plot: {png}")
+    return report
+
+
+def main(argv=None) -> int:
+    p = OneLineArgumentParser(prog=PROG, description=__doc__)
+    p.add_argument("command", nargs="?", choices=["fit"], help="fit: write the polynomial YAML")
+    add_lcm_arguments(p)
+    p.add_argument("--voltage", type=float, default=16.0)
+    p.add_argument("--mode", choices=["polynomial", "table"], default="polynomial")
+    p.add_argument("--log", default=None, help="print the energy report of an LCM log file")
+    p.add_argument("--thrusters", type=int, default=8)
+    p.add_argument("--watchdog", type=float, default=0.5,
+                   help="cap on one integration interval, s (the ESC watchdog)")
+    p.add_argument("--json", action="store_true", help="--log: print the report as JSON")
+    p.add_argument("--no-plot", action="store_true")
+    args = p.parse_args(argv)
+
+    def body():
+        from power_monitor.model import PowerModel
+        from power_monitor.node import PowerMonitor, process_log, run_live
+
+        if args.command == "fit":
+            do_fit(args.voltage, plot=not args.no_plot)
+            return 0
+        monitor = PowerMonitor(PowerModel(args.voltage, args.mode), args.thrusters, args.watchdog)
+        if args.log:
+            report = process_log(args.log, monitor, args.prefix)
+            if args.json:
+                print(json.dumps(report, indent=2))
+            else:
+                print(f"log {args.log}: {report['pwm_messages']} PWM messages over "
+                      f"{report['duration_s']:.2f} s, {report['rejected_messages']} rejected, "
+                      f"{report['clamped_values']} values clamped")
+                for i, e in enumerate(report["thruster_energy_j"]):
+                    print(f"  thruster {i + 1}: {e:.3f} J")
+                print(f"  total: {report['total_energy_j']:.3f} J, mean power "
+                      f"{report['mean_power_w']:.3f} W")
+            return 0
+        from auvstack import lcmio
+
+        lc = lcmio.open_lcm(args.lcm_url, PROG)
+        running = [True]
+
+        def stop(signum, frame):
+            running[0] = False
+
+        signal.signal(signal.SIGTERM, stop)
+        signal.signal(signal.SIGINT, stop)
+        sys.stderr.write(f"{PROG}: T200 at {args.voltage:g} V ({args.mode}), prefix "
+                         f"{args.prefix}\n")
+        run_live(lc, monitor, args.prefix, lambda: running[0])
+        return 0
+
+    return run_main(PROG, body)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,1 @@
+from sim_node.core import SimState, initial_state, make_params, step  # noqa: F401

@@ -1,0 +1,93 @@
+"""python -m sim_node: the 6-DOF MOLA (or BlueROV2 Heavy) simulator on LCM."""
+
+from __future__ import annotations
+
+import signal
+import sys
+
+from auvstack.cli import OneLineArgumentParser, add_lcm_arguments, run_main
+from auvstack.errors import ConfigError
+
+PROG = "sim_node"
+
+
+def parse_pose(text: str):
+    """'x,y,z,roll,pitch,yaw' (m, rad) -> (position, quaternion)."""
+    import numpy as np
+
+    from auvstack.rotations import euler_to_quat
+
+    try:
+        vals = [float(v) for v in text.split(",")]
+    except ValueError as err:
+        raise ConfigError(f"--initial-pose '{text}': expected 6 numbers x,y,z,roll,pitch,yaw") \
+            from err
+    if len(vals) != 6 or not all(np.isfinite(vals)):
+        raise ConfigError(f"--initial-pose '{text}': expected 6 finite numbers")
+    return np.array(vals[:3]), euler_to_quat(*vals[3:])
+
+
+def build_parser():
+    p = OneLineArgumentParser(prog=PROG, description=__doc__)
+    add_lcm_arguments(p)
+    p.add_argument("--vehicle", default="mola", help="mola, bluerov2_heavy or PATH.yaml")
+    p.add_argument("--lockstep", action="store_true", help="step on THRUSTER_PWM (sim time)")
+    p.add_argument("--noise", choices=["on", "off"], default="on")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--watchdog", type=float, default=0.5,
+                   help="wall clock: seconds without valid PWM before 1500 µs (default 0.5)")
+    p.add_argument("--tick-timeout", type=float, default=0.1,
+                   help="lockstep: re-publish SIM_TICK after this many seconds (default 0.1)")
+    p.add_argument("--substeps", type=int, default=4, help="RK4 substeps per 50 ms step")
+    p.add_argument("--current", default="0,0,0", help="constant ocean current N,E,D in m/s")
+    p.add_argument("--initial-pose", default="0,0,4,0,0,0",
+                   help="x,y,z,roll,pitch,yaw before the first SIM_RESET (default the goal)")
+    p.add_argument("--max-steps", type=int, default=None, help="stop after this many steps")
+    return p
+
+
+def main(argv=None) -> int:
+    args = build_parser().parse_args(argv)
+
+    def body():
+        import numpy as np
+
+        from auvstack import lcmio
+        from auvstack.vehicle import load_vehicle
+        from sim_node.node import SimNode
+        from sim_node.simulator import Simulator
+
+        if args.watchdog <= 0 or args.tick_timeout <= 0 or args.substeps < 1:
+            raise ConfigError("--watchdog and --tick-timeout must be > 0, --substeps >= 1")
+        try:
+            current = np.array([float(v) for v in args.current.split(",")])
+        except ValueError as err:
+            raise ConfigError(f"--current '{args.current}': expected N,E,D") from err
+        if current.shape != (3,) or not np.all(np.isfinite(current)):
+            raise ConfigError(f"--current '{args.current}': expected 3 finite numbers")
+        vehicle = load_vehicle(args.vehicle)
+        pose = parse_pose(args.initial_pose)
+        lc = lcmio.open_lcm(args.lcm_url, PROG)
+        sim = Simulator(vehicle, noise=args.noise == "on", seed=args.seed,
+                        substeps=args.substeps, current_ned=current)
+        node = SimNode(sim, lc, args.prefix, args.watchdog, args.tick_timeout, pose)
+
+        def stop(signum, frame):
+            node.running = False
+
+        signal.signal(signal.SIGTERM, stop)
+        signal.signal(signal.SIGINT, stop)
+        mode = "lockstep" if args.lockstep else "wall clock"
+        sys.stderr.write(f"{PROG}: {vehicle.name} ({vehicle.source}), {mode}, noise "
+                         f"{args.noise}, seed {args.seed}, prefix {args.prefix}\n")
+        if args.lockstep:
+            node.run_lockstep(args.max_steps)
+        else:
+            node.run_wall(args.max_steps)
+        return 0
+
+    return run_main(PROG, body)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

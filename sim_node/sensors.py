@@ -1,0 +1,112 @@
+"""Sensor models: DVL, IMU and depth, batched, from one seeded RNG.
+
+Each sensor has a rate, white noise and a bias in the vehicle file. Rates are
+sampled on the 50 ms control grid: a sensor of rate f is due at step k when
+k is a multiple of round(20 Hz / f) (rates above 20 Hz are published at 20 Hz).
+With ``noise=False`` every value is exact (noise and bias both off).
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from auvstack import CONTROL_PERIOD_S
+from auvstack.rotations import euler_to_quat, quat_multiply, quat_to_rotmat
+from auvstack.vehicle import Vehicle
+
+DVL_SENTINEL = -32.768  # senlcm.dvl_t.BTV_SENTINAL
+BEAM_AZIMUTHS = np.deg2rad([45.0, 135.0, 225.0, 315.0])  # Janus, 4 beams
+
+
+def period_steps(rate_hz: float) -> int:
+    """How many control steps apart a sensor of ``rate_hz`` is sampled (>= 1)."""
+    return max(1, int(round(1.0 / (rate_hz * CONTROL_PERIOD_S))))
+
+
+def due(step: int, rate_hz: float) -> bool:
+    return step % period_steps(rate_hz) == 0
+
+
+class DvlReading(NamedTuple):
+    btv: np.ndarray  # (N, 4): body velocity at the DVL + error velocity, or sentinel
+    range: np.ndarray  # (N, 4): slant ranges, 0 = no return
+    altitude: np.ndarray  # (N,)
+    lock: np.ndarray  # (N,) bool
+
+
+class ImuReading(NamedTuple):
+    orientation: np.ndarray  # (N, 4) x, y, z, w
+    ang_rate: np.ndarray  # (N, 3)
+    specific_force: np.ndarray  # (N, 3)
+
+
+class DepthReading(NamedTuple):
+    depth: np.ndarray  # (N,)
+    pressure_mbar: np.ndarray  # (N,)
+
+
+def beam_directions(beam_angle_deg: float) -> np.ndarray:
+    """Unit beam vectors in the body (= DVL) frame, pointing down and out (4, 3)."""
+    a = np.deg2rad(beam_angle_deg)
+    return np.column_stack([np.sin(a) * np.cos(BEAM_AZIMUTHS), np.sin(a) * np.sin(BEAM_AZIMUTHS),
+                            np.full(4, np.cos(a))])
+
+
+def dvl(position, quaternion, nu, vehicle: Vehicle, rng, noise: bool) -> DvlReading:
+    """Bottom-track velocity at the DVL's lever arm, v + ω × r_dvl (body frame), and
+    the four beams' slant ranges to a flat seabed at ``environment.seabed_depth``.
+    Bottom lock needs three or more beams within range; without it the velocity is
+    the sentinel. Altitude is the vertical distance from the DVL to the seabed."""
+    cfg = vehicle.sensors.dvl
+    n = position.shape[0]
+    r_dvl = np.asarray(cfg["position"])
+    v = nu[:, :3] + np.cross(nu[:, 3:], r_dvl)
+    R = quat_to_rotmat(quaternion)
+    p_dvl = position + R @ r_dvl
+    altitude = vehicle.seabed_depth - p_dvl[:, 2]
+    beams_ned_z = (R @ beam_directions(cfg["beam_angle_deg"]).T)[:, 2, :]  # (N, 4)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        slant = np.where(beams_ned_z > 1e-6, altitude[:, None] / beams_ned_z, np.inf)
+    max_range = cfg["max_altitude"] / np.cos(np.deg2rad(cfg["beam_angle_deg"]))
+    valid = (slant >= cfg["min_altitude"]) & (slant <= max_range) & (altitude[:, None] > 0)
+    ranges = np.where(valid, slant, 0.0)
+    lock = valid.sum(axis=1) >= 3
+    if noise:
+        v = v + rng.normal(0.0, cfg["velocity_noise_std"], (n, 3)) + cfg["velocity_bias"]
+        err = rng.normal(0.0, cfg["velocity_noise_std"], n)
+    else:
+        err = np.zeros(n)
+    btv = np.column_stack([v, err])
+    btv[~lock] = DVL_SENTINEL
+    alt = np.where(lock, altitude, 0.0)
+    return DvlReading(btv=btv, range=ranges, altitude=alt, lock=lock)
+
+
+def imu(quaternion, nu, nu_dot, vehicle: Vehicle, rng, noise: bool) -> ImuReading:
+    """Orientation, body rates and specific force f = v̇ + ω × v − R(q)ᵀ [0, 0, g]
+    (what an accelerometer at the body origin measures, body frame)."""
+    cfg = vehicle.sensors.imu
+    n = quaternion.shape[0]
+    R = quat_to_rotmat(quaternion)
+    gravity_body = np.einsum("nji,j->ni", R, np.array([0.0, 0.0, vehicle.g]))
+    f = nu_dot[:, :3] + np.cross(nu[:, 3:], nu[:, :3]) - gravity_body
+    q = quaternion
+    w = nu[:, 3:].copy()
+    if noise:
+        ang = rng.normal(0.0, 1.0, (n, 3)) * np.deg2rad(cfg["orientation_noise_std_deg"])
+        q = quat_multiply(q, euler_to_quat(ang[:, 0], ang[:, 1], ang[:, 2]))
+        w = w + rng.normal(0.0, cfg["angular_rate_noise_std"], (n, 3)) + cfg["angular_rate_bias"]
+        f = f + rng.normal(0.0, cfg["acceleration_noise_std"], (n, 3)) + cfg["acceleration_bias"]
+    return ImuReading(orientation=q, ang_rate=w, specific_force=f)
+
+
+def depth(position, vehicle: Vehicle, rng, noise: bool) -> DepthReading:
+    """Depth (m, positive down) and absolute pressure p_atm + ρ g z (mbar)."""
+    cfg = vehicle.sensors.depth
+    z = position[:, 2].copy()
+    if noise:
+        z = z + rng.normal(0.0, cfg["noise_std"], z.shape) + cfg["bias"]
+    pressure = vehicle.atmospheric_pressure_mbar + vehicle.rho * vehicle.g * z / 100.0
+    return DepthReading(depth=z, pressure_mbar=pressure)

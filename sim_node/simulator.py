@@ -1,0 +1,74 @@
+"""One simulated vehicle: the batched core at N = 1 plus its sensors and RNG.
+
+No LCM here: sim_node's shell (``sim_node.node``) and the tests drive this object.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from auvstack import CONTROL_PERIOD_S
+from auvstack.t200 import PWM_STOP
+from auvstack.vehicle import Vehicle
+from sim_node import core, sensors
+
+
+@dataclass
+class Readings:
+    dvl: sensors.DvlReading | None
+    imu: sensors.ImuReading | None
+    depth: sensors.DepthReading | None
+
+
+class Simulator:
+    """Single-vehicle simulation on the shared batched core (``sim_node.core``)."""
+
+    def __init__(self, vehicle: Vehicle, noise: bool = True, seed: int = 0,
+                 substeps: int = core.DEFAULT_SUBSTEPS, current_ned=(0.0, 0.0, 0.0)):
+        self.vehicle = vehicle
+        self.noise = noise
+        self.substeps = substeps
+        self.params = core.make_params(vehicle, 1, current_ned=current_ned)
+        self.rng = np.random.default_rng(seed)
+        self.step_index = 0
+        self.applied_pwm = np.full((1, vehicle.num_thrusters), float(PWM_STOP))
+        self.state = core.initial_state([[0.0, 0.0, 0.0]], [[0.0, 0.0, 0.0, 1.0]],
+                                        num_thrusters=vehicle.num_thrusters)
+
+    @property
+    def time_us(self) -> int:
+        """t_k in microseconds (k · 50 ms, exact integer arithmetic)."""
+        return self.step_index * int(round(CONTROL_PERIOD_S * 1e6))
+
+    def reset(self, position, quaternion, nu=None, seed: int | None = None) -> None:
+        """Restart at a pose and twist, rotors stopped, step 0 (SIM_RESET)."""
+        self.state = core.initial_state(np.asarray(position)[None], np.asarray(quaternion)[None],
+                                        None if nu is None else np.asarray(nu)[None],
+                                        self.vehicle.num_thrusters)
+        self.step_index = 0
+        self.applied_pwm[:] = PWM_STOP
+        if seed is not None:
+            self.rng = np.random.default_rng(seed)
+
+    def read_sensors(self) -> Readings:
+        """The sensors due at the current step (None for those not due)."""
+        s, v, k = self.state, self.vehicle, self.step_index
+        cfg = v.sensors
+        dvl = imu = depth = None
+        if sensors.due(k, cfg.dvl["rate_hz"]):
+            dvl = sensors.dvl(s.position, s.quaternion, s.nu, v, self.rng, self.noise)
+        if sensors.due(k, cfg.imu["rate_hz"]):
+            nu_dot = core.derivative(s, self.applied_pwm, self.params)[:, 7:13]
+            imu = sensors.imu(s.quaternion, s.nu, nu_dot, v, self.rng, self.noise)
+        if sensors.due(k, cfg.depth["rate_hz"]):
+            depth = sensors.depth(s.position, v, self.rng, self.noise)
+        return Readings(dvl, imu, depth)
+
+    def advance(self, pwm_us) -> None:
+        """Apply PWM (clamped by the core) over one 50 ms control step."""
+        self.applied_pwm = np.clip(np.asarray(pwm_us, dtype=float).reshape(1, -1), 1100, 1900)
+        self.state = core.step(self.state, self.applied_pwm, self.params,
+                               substeps=self.substeps)
+        self.step_index += 1
