@@ -1,0 +1,263 @@
+"""The launcher: start a set of node processes from a YAML launch file.
+
+    mola-launch launch/sim_pid.yaml [--lcm-url URL] [--prefix MOLA] [--log] [--log-dir logs]
+    python -m auvstack.launcher FILE ...
+
+Launch file (``launch/*.yaml``)::
+
+    description: text
+    processes:                 # started in this order
+      - name: sim              # output lines are prefixed "[sim] "
+        command: ["{python}", "-m", "sim_node"]   # {python} = this interpreter;
+                               # {lcm_url} and {prefix} are substituted too
+        lcm_args: true         # append --lcm-url and --prefix (default true)
+        respawn: false         # restart when it dies (default false)
+        start_delay: 0.5       # seconds to wait after starting it (default 0.2)
+        exits: false           # true: its exit ends the launch with its exit code
+
+Every process gets one shared ``--lcm-url`` / ``--prefix``. Ctrl-C or SIGTERM stops
+everything: SIGINT to each child's process group, SIGKILL after ``--grace`` seconds.
+A child that dies unexpectedly stops the rest and the launcher exits 1 naming it,
+unless its entry says ``respawn: true``. ``--log`` records every channel with the
+real ``lcm-logger`` into ``logs/`` (path in ``$MOLA_LOG_FILE`` for the children).
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from auvstack.cli import OneLineArgumentParser, add_lcm_arguments, run_main
+from auvstack.config import Checker, load_yaml
+from auvstack.errors import ConfigError
+from auvstack.lcmio import resolve_url, url_ttl
+
+PROG = "launcher"
+ROOT = Path(__file__).resolve().parent.parent
+_ENTRY_KEYS = {"name", "command"}
+_ENTRY_OPTIONAL = {"lcm_args", "respawn", "start_delay", "exits"}
+
+
+@dataclass
+class ProcessSpec:
+    name: str
+    command: list[str]
+    lcm_args: bool = True
+    respawn: bool = False
+    start_delay: float = 0.2
+    exits: bool = False
+
+
+@dataclass
+class LaunchFile:
+    path: str
+    description: str
+    processes: list[ProcessSpec] = field(default_factory=list)
+
+
+def load_launch_file(path: str | Path) -> LaunchFile:
+    raw = load_yaml(path)
+    c = Checker(str(path))
+    c.keys(raw, "", {"processes"}, {"description"})
+    procs = raw["processes"]
+    if not isinstance(procs, list) or not procs:
+        c.fail("processes", "expected a non-empty list of processes")
+    specs, names = [], set()
+    for i, entry in enumerate(procs):
+        key = f"processes[{i}]"
+        c.keys(entry, key, _ENTRY_KEYS, _ENTRY_OPTIONAL)
+        name = c.string(entry["name"], f"{key}.name")
+        if name in names:
+            c.fail(f"{key}.name", f"duplicate process name '{name}'")
+        names.add(name)
+        cmd = entry["command"]
+        if isinstance(cmd, str):
+            cmd = cmd.split()
+        if not isinstance(cmd, list) or not cmd or not all(isinstance(a, str) and a for a in cmd):
+            c.fail(f"{key}.command", "expected a non-empty list of strings")
+        spec = ProcessSpec(name=name, command=cmd)
+        for opt in ("lcm_args", "respawn", "exits"):
+            if opt in entry:
+                setattr(spec, opt, c.boolean(entry[opt], f"{key}.{opt}"))
+        if "start_delay" in entry:
+            spec.start_delay = c.number(entry["start_delay"], f"{key}.start_delay", nonneg=True)
+        specs.append(spec)
+    desc = raw.get("description", "")
+    return LaunchFile(path=str(path), description=str(desc), processes=specs)
+
+
+def resolve_command(spec: ProcessSpec, url: str, prefix: str) -> list[str]:
+    cmd = [a.replace("{python}", sys.executable).replace("{lcm_url}", url)
+           .replace("{prefix}", prefix) for a in spec.command]
+    if cmd[0] != sys.executable and os.sep not in cmd[0]:
+        exe = Path(sys.executable).parent / cmd[0]
+        if exe.exists():
+            cmd[0] = str(exe)  # a tool installed beside this interpreter (lcm-logger, ...)
+    if spec.lcm_args:
+        cmd += ["--lcm-url", url, "--prefix", prefix]
+    return cmd
+
+
+class Child:
+    def __init__(self, spec: ProcessSpec, cmd: list[str], env: dict, out_lock: threading.Lock):
+        self.spec = spec
+        self.cmd = cmd
+        self.env = env
+        self.lock = out_lock
+        self.restarts = 0
+        self.proc: subprocess.Popen | None = None
+        self.expected_exit = False
+
+    def start(self) -> None:
+        try:
+            self.proc = subprocess.Popen(self.cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                         stdin=subprocess.DEVNULL, env=self.env, text=True,
+                                         bufsize=1, start_new_session=True, cwd=ROOT)
+        except OSError as err:
+            raise ConfigError(f"cannot start process '{self.spec.name}' ({self.cmd[0]}): "
+                              f"{err.strerror}") from err
+        threading.Thread(target=self._pump, args=(self.proc,), daemon=True).start()
+
+    def _pump(self, proc) -> None:
+        for line in proc.stdout:
+            with self.lock:
+                sys.stdout.write(f"[{self.spec.name}] {line}")
+                sys.stdout.flush()
+
+    def signal(self, sig) -> None:
+        if self.proc and self.proc.poll() is None:
+            try:
+                os.killpg(self.proc.pid, sig)
+            except ProcessLookupError:
+                pass
+
+
+class Launcher:
+    def __init__(self, launch: LaunchFile, url: str, prefix: str, log_path: Path | None,
+                 grace_s: float = 3.0):
+        self.launch = launch
+        self.url = url
+        self.prefix = prefix
+        self.grace_s = grace_s
+        self.log_path = log_path
+        self.lock = threading.Lock()
+        self.stop_requested = False
+        env = dict(os.environ, PYTHONUNBUFFERED="1", LCM_DEFAULT_URL=url)
+        if log_path:
+            env["MOLA_LOG_FILE"] = str(log_path)
+        self.children: list[Child] = []
+        specs = list(launch.processes)
+        if log_path:
+            logger = ProcessSpec(name="logger", command=[
+                "lcm-logger", "-q", "-f", f"--lcm-url={url}", str(log_path)], lcm_args=False,
+                start_delay=0.3)
+            specs.insert(0, logger)
+        for spec in specs:
+            self.children.append(Child(spec, resolve_command(spec, url, prefix), env, self.lock))
+
+    def say(self, text: str) -> None:
+        with self.lock:
+            sys.stderr.write(f"{PROG}: {text}\n")
+            sys.stderr.flush()
+
+    def stop_all(self) -> None:
+        # Stop in reverse start order so that the logger (first) records the others' end.
+        for child in reversed(self.children):
+            child.expected_exit = True
+            child.signal(signal.SIGINT)
+        deadline = time.monotonic() + self.grace_s
+        for child in reversed(self.children):
+            if child.proc is None:
+                continue
+            try:
+                child.proc.wait(timeout=max(0.05, deadline - time.monotonic()))
+            except subprocess.TimeoutExpired:
+                self.say(f"process '{child.spec.name}' ignored SIGINT; killing it")
+                child.signal(signal.SIGKILL)
+                child.proc.wait()
+
+    def run(self) -> int:
+        def on_signal(signum, frame):
+            self.stop_requested = True
+
+        signal.signal(signal.SIGINT, on_signal)
+        signal.signal(signal.SIGTERM, on_signal)
+        try:
+            for child in self.children:
+                if self.stop_requested:
+                    break
+                child.start()
+                self.say(f"started '{child.spec.name}' (pid {child.proc.pid})")
+                time.sleep(child.spec.start_delay)
+            return self._supervise()
+        finally:
+            self.stop_all()
+            if self.log_path:
+                self.say(f"log: {self.log_path}")
+
+    def _supervise(self) -> int:
+        while not self.stop_requested:
+            for child in self.children:
+                if child.proc is None:
+                    continue
+                code = child.proc.poll()
+                if code is None:
+                    continue
+                if child.spec.exits:
+                    self.say(f"'{child.spec.name}' finished (exit {code}); stopping the rest")
+                    child.proc = None
+                    return code
+                if child.spec.respawn:
+                    child.restarts += 1
+                    self.say(f"process '{child.spec.name}' exited ({code}); respawning "
+                             f"(restart {child.restarts})")
+                    time.sleep(min(2.0, 0.2 * child.restarts))
+                    child.start()
+                    continue
+                self.say(f"process '{child.spec.name}' died unexpectedly (exit {code}); "
+                         f"stopping the rest")
+                return 1
+            time.sleep(0.05)
+        self.say("stopping (signal)")
+        return 0
+
+
+def default_log_path(launch: LaunchFile, log_dir: Path) -> Path:
+    stamp = time.strftime("%Y%m%d-%H%M%S")
+    return log_dir / f"{Path(launch.path).stem}-{stamp}.lcmlog"
+
+
+def main(argv=None) -> int:
+    p = OneLineArgumentParser(prog=PROG, description=__doc__)
+    p.add_argument("launch_file")
+    add_lcm_arguments(p)
+    p.add_argument("--log", action="store_true", help="record all channels with lcm-logger")
+    p.add_argument("--log-dir", default="logs")
+    p.add_argument("--log-file", default=None, help="exact log path (implies --log)")
+    p.add_argument("--grace", type=float, default=3.0, help="seconds between SIGINT and SIGKILL")
+    args = p.parse_args(argv)
+
+    def body():
+        launch = load_launch_file(args.launch_file)
+        url = resolve_url(args.lcm_url)
+        if url_ttl(url) > 0:
+            sys.stderr.write(f"{PROG}: warning: {url} has ttl > 0: LCM traffic leaves this "
+                             f"machine\n")
+        log_path = None
+        if args.log or args.log_file:
+            log_path = Path(args.log_file) if args.log_file else default_log_path(
+                launch, Path(args.log_dir))
+            log_path.parent.mkdir(parents=True, exist_ok=True)
+        return Launcher(launch, url, args.prefix, log_path, args.grace).run()
+
+    return run_main(PROG, body)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

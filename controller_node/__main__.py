@@ -1,0 +1,64 @@
+"""python -m controller_node: navigation + PID or TQC policy -> T200 PWM on LCM."""
+
+from __future__ import annotations
+
+import signal
+import sys
+
+from auvstack.cli import OneLineArgumentParser, add_lcm_arguments, run_main
+from auvstack.errors import ConfigError
+
+PROG = "controller_node"
+
+
+def main(argv=None) -> int:
+    p = OneLineArgumentParser(prog=PROG, description=__doc__)
+    add_lcm_arguments(p)
+    p.add_argument("--controller", default="pid",
+                   help="pid, tqc-hp, tqc-ea, or PATH (.safetensors policy or .yaml PID gains)")
+    p.add_argument("--clock", choices=["wall", "sim"], default="wall")
+    p.add_argument("--nav", choices=["ground-truth", "dead-reckoning"], default="ground-truth")
+    p.add_argument("--vehicle", default="mola", help="mola, bluerov2_heavy or PATH.yaml")
+    p.add_argument("--stale-timeout", type=float, default=0.5,
+                   help="seconds after which navigation data is stale (default 0.5)")
+    p.add_argument("--initial-fix", default="0,0,0",
+                   help="dead reckoning: initial x,y,z on hardware (a SIM_RESET re-fixes)")
+    args = p.parse_args(argv)
+
+    def body():
+        import numpy as np
+
+        from auvstack import lcmio
+        from auvstack.vehicle import load_vehicle
+        from controller_node.controllers import load_controller
+        from controller_node.node import ControllerNode
+
+        if args.stale_timeout <= 0:
+            raise ConfigError("--stale-timeout must be > 0")
+        try:
+            fix = np.array([float(v) for v in args.initial_fix.split(",")])
+        except ValueError as err:
+            raise ConfigError(f"--initial-fix '{args.initial_fix}': expected x,y,z") from err
+        if fix.shape != (3,) or not np.all(np.isfinite(fix)):
+            raise ConfigError(f"--initial-fix '{args.initial_fix}': expected 3 finite numbers")
+        vehicle = load_vehicle(args.vehicle)
+        controller = load_controller(args.controller, vehicle)
+        lc = lcmio.open_lcm(args.lcm_url, PROG)
+        node = ControllerNode(controller, vehicle, lc, args.prefix, args.clock, args.nav,
+                              args.stale_timeout, fix, args.controller)
+
+        def stop(signum, frame):
+            node.running = False
+
+        signal.signal(signal.SIGTERM, stop)
+        signal.signal(signal.SIGINT, stop)
+        sys.stderr.write(f"{PROG}: {args.controller} on {vehicle.name}, clock {args.clock}, "
+                         f"nav {args.nav}, prefix {args.prefix}\n")
+        node.run()
+        return 0
+
+    return run_main(PROG, body)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,204 @@
+"""controller_node's LCM shell: sensors (or SIM_STATE) -> navigation -> controller -> PWM.
+
+Clocks: ``wall`` runs its own 20 Hz timer and stamps epoch time; ``sim`` runs one
+control step per SIM_TICK and stamps the PWM with that tick's timestamp.
+
+Failsafe: the controller commands 1500 µs on every thruster and reports a non-OK
+``state`` when its navigation data is missing, stale (older than ``stale_s`` in the
+node's clock) or was rejected as non-finite / out of range; it recovers by itself at
+the next good data. It never publishes a PWM outside 1100-1900 µs.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+import auvlcm
+import navlcm
+import senlcm
+from auvstack import DEFAULT_GOAL_POSITION, lcmio, messages
+from auvstack.t200 import PWM_STOP
+from controller_node import task
+from controller_node.navigation import DeadReckoning
+
+PROG = "controller_node"
+OK = "OK"
+
+
+class ControllerNode:
+    def __init__(self, controller, vehicle, lc, prefix: str, clock: str = "wall",
+                 nav: str = "ground-truth", stale_s: float = 0.5, initial_fix=(0, 0, 0),
+                 controller_name: str = "pid"):
+        self.controller = controller
+        self.controller_name = controller_name
+        self.vehicle = vehicle
+        self.lc = lc
+        self.ch = lcmio.Channels(prefix)
+        self.clock = clock
+        self.nav_mode = nav
+        self.stale_us = int(stale_s * 1e6)
+        self.stamper = lcmio.Stamper()
+        self.rejects = lcmio.RejectLog(PROG)
+        self.n = vehicle.num_thrusters
+        self.goal_position = np.array(DEFAULT_GOAL_POSITION, dtype=float)
+        self.goal_quaternion = task.GOAL_QUATERNION.copy()
+        self.running = True
+        self.state = "NO_DATA"
+        self.latency_us = 0
+        self.last_error = (float("nan"), float("nan"))
+        # Navigation inputs: the newest good sample of each, with its timestamp (µs).
+        self.truth = None  # (p, q, nu)
+        self.stamps: dict[str, int] = {}
+        self.bad: dict[str, str] = {}
+        self.dr = DeadReckoning(vehicle.sensors.dvl["position"], vehicle.g, initial_fix)
+        self.dvl_fresh = False
+        controller.reset(1)
+        subs = lcmio.SafeSubscriber(lc, self.rejects)
+        if nav == "ground-truth":
+            subs.subscribe(self.ch.SIM_STATE, navlcm.odometry_light_t, self._on_truth)
+        else:
+            subs.subscribe(self.ch.IMU, senlcm.imu_t, self._on_imu)
+            subs.subscribe(self.ch.DVL, senlcm.dvl_t, self._on_dvl)
+            subs.subscribe(self.ch.DEPTH, senlcm.depth_t, self._on_depth)
+        subs.subscribe(self.ch.GOAL, auvlcm.goal_t, self._on_goal)
+        subs.subscribe(self.ch.SIM_RESET, auvlcm.sim_reset_t, self._on_reset)
+        if clock == "sim":
+            subs.subscribe(self.ch.SIM_TICK, auvlcm.sim_tick_t, self._on_tick)
+
+    # --- handlers -----------------------------------------------------------------------
+    def _receipt(self, msg) -> int:
+        return msg.header.timestamp if self.clock == "sim" else lcmio.now_us()
+
+    def _guard(self, name: str, fn):
+        try:
+            fn()
+        except messages.BadMessage as err:
+            self.bad[name] = str(err)
+            return str(err)
+        self.bad.pop(name, None)
+        return None
+
+    def _on_truth(self, msg):
+        def take():
+            self.truth = messages.odometry_from_msg(msg)
+            self.stamps["truth"] = self._receipt(msg)
+        return self._guard("truth", take)
+
+    def _on_imu(self, msg):
+        def take():
+            q, w = messages.imu_from_msg(msg)
+            self.dr.on_imu(q, w, np.asarray(msg.xyz_ddot, dtype=float))
+            self.stamps["imu"] = self._receipt(msg)
+        return self._guard("imu", take)
+
+    def _on_dvl(self, msg):
+        def take():
+            v, _alt = messages.dvl_from_msg(msg)
+            self.dr.on_dvl(v)
+            self.dvl_fresh = True
+            self.stamps["dvl"] = self._receipt(msg)
+        return self._guard("dvl", take)
+
+    def _on_depth(self, msg):
+        def take():
+            self.dr.on_depth(messages.depth_from_msg(msg))
+            self.stamps["depth"] = self._receipt(msg)
+        return self._guard("depth", take)
+
+    def _on_goal(self, msg):
+        try:
+            self.goal_position, self.goal_quaternion = messages.pose_from_msg(msg.pose, "goal")
+        except messages.BadMessage as err:
+            return str(err)
+        return None
+
+    def _on_reset(self, msg):
+        try:
+            p, q = messages.pose_from_msg(msg.pose, "sim_reset.pose")
+            nu = messages.twist_from_msg(msg.twist, "sim_reset.twist")
+        except messages.BadMessage as err:
+            return str(err)
+        self.controller.reset(1)
+        self.dr.fix(p, nu, q)
+        self.truth = None
+        self.stamps.clear()
+        return None
+
+    def _on_tick(self, msg):
+        self.control_step(msg.header.timestamp, time.perf_counter())
+
+    # --- the control step ---------------------------------------------------------------
+    def _navigation(self, now_us: int):
+        """(p, q, ν) and state; None with a non-OK state when the data is unusable."""
+        if self.bad:
+            name, why = next(iter(self.bad.items()))
+            return None, f"BAD_{name.upper()}: {why}"
+        needed = {"ground-truth": {"truth": 1.0}, "dead-reckoning": {
+            "imu": 1.0, "dvl": 2.5, "depth": 3.0}}[self.nav_mode]
+        for name, factor in needed.items():
+            stamp = self.stamps.get(name)
+            if stamp is None:
+                return None, f"NO_DATA: waiting for {name}"
+            if now_us - stamp > self.stale_us * factor:
+                return None, f"STALE_{name.upper()}: {(now_us - stamp) / 1e6:.2f} s old"
+        if self.nav_mode == "ground-truth":
+            return self.truth, OK
+        self.dr.predict(now_us, self.dvl_fresh)
+        self.dvl_fresh = False
+        return (self.dr.position.copy(), self.dr.quaternion.copy(), self.dr.nu), OK
+
+    def control_step(self, stamp_us: int, t_start: float) -> None:
+        now_us = stamp_us
+        nav, state = self._navigation(now_us)
+        if nav is None:
+            pwm = np.full(self.n, float(PWM_STOP))
+            self.controller.reset(1)  # no integrator windup while stopped
+            self.dr.last_time_us = None if self.nav_mode == "dead-reckoning" and \
+                "NO_DATA" in state else self.dr.last_time_us
+        else:
+            p, q, nu = nav
+            pwm = self.controller.act(p[None], q[None], nu[None], self.goal_position,
+                                      self.goal_quaternion)[0]
+            if not np.all(np.isfinite(pwm)):
+                pwm = np.full(self.n, float(PWM_STOP))
+                state = "CONTROLLER_NONFINITE"
+                self.controller.reset(1)
+            e_p, e_th = task.pose_error(p[None], q[None], self.goal_position,
+                                        self.goal_quaternion)
+            self.last_error = (float(np.linalg.norm(e_p)), float(np.linalg.norm(e_th)))
+            self._publish(self.ch.NAV, messages.odometry_msg(p, q, nu), stamp_us, "ned")
+        pwm = np.clip(np.round(pwm), 1100, 1900)
+        self.state = state
+        self._publish(self.ch.THRUSTER_PWM, messages.pwm_msg(pwm), stamp_us)
+        self.latency_us = int((time.perf_counter() - t_start) * 1e6)
+        st = auvlcm.controller_status_t()
+        st.controller = self.controller_name
+        st.state = state
+        st.loop_latency_us = self.latency_us
+        st.rejected_messages = self.rejects.count
+        st.position_error_m = messages.finite_or_zero(self.last_error[0])
+        st.attitude_error_rad = messages.finite_or_zero(self.last_error[1])
+        self._publish(self.ch.CONTROLLER_STATUS, st, stamp_us)
+
+    def _publish(self, channel, msg, stamp_us, frame=""):
+        self.stamper.stamp(msg, channel, stamp_us, frame)
+        self.lc.publish(channel, msg.encode())
+
+    def run(self) -> None:
+        if self.clock == "sim":
+            while self.running:
+                lcmio.handle(self.lc, 100)
+            return
+        period = 0.05
+        next_t = time.monotonic()
+        while self.running:
+            now = time.monotonic()
+            while now < next_t and self.running:
+                lcmio.handle(self.lc, max(1, (next_t - now) * 1000))
+                now = time.monotonic()
+            next_t += period
+            if now - next_t > 1.0:
+                next_t = now + period
+            self.control_step(lcmio.now_us(), time.perf_counter())

@@ -1,0 +1,75 @@
+"""Batched in-process rollouts on the simulator core (the same dynamics as sim_node).
+
+A controller is anything with ``reset(n)`` and
+``act(position, quaternion, nu, goal_position, goal_quaternion) -> PWM (N, 8)``.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+
+import numpy as np
+
+from auvstack import DEFAULT_GOAL_POSITION, metrics
+from auvstack.rotations import euler_to_quat
+from auvstack.vehicle import Vehicle, load_vehicle
+from controller_node import task
+from controller_node.controllers import PIDController, PolicyController  # noqa: F401
+from power_monitor.model import PowerModel
+from sim_node import core
+
+EPISODE_STEPS = 800
+FIG3_START = (-5.0, -5.0, 6.0, -np.pi / 2, np.pi / 2, -np.pi / 2)
+
+
+def paper_grid() -> np.ndarray:
+    """The 3⁶ = 729 starts (x, y, z, roll, pitch, yaw): x, y ∈ {-5, 0, 5} m,
+    z ∈ {2, 4, 6} m, roll, pitch, yaw ∈ {0, π/2, -π/2}; x varies slowest."""
+    xs, zs, angles = (-5.0, 0.0, 5.0), (2.0, 4.0, 6.0), (0.0, np.pi / 2, -np.pi / 2)
+    return np.array(list(itertools.product(xs, xs, zs, angles, angles, angles)))
+
+
+def fig3_index() -> int:
+    grid = paper_grid()
+    return int(np.flatnonzero(np.all(np.isclose(grid, FIG3_START), axis=1))[0])
+
+
+@dataclass
+class Trajectories:
+    position: np.ndarray  # (K+1, N, 3)
+    quaternion: np.ndarray  # (K+1, N, 4)
+    pos_err: np.ndarray  # (K+1, N, 3) NED, p - p_d
+    att_err: np.ndarray  # (K+1, N, 3)
+    pwm: np.ndarray  # (K, N, 8)
+
+
+def rollout(controller, starts: np.ndarray, vehicle: Vehicle | None = None,
+            params: core.Params | None = None, steps: int = EPISODE_STEPS,
+            goal=DEFAULT_GOAL_POSITION, goal_quaternion=task.GOAL_QUATERNION) -> Trajectories:
+    """Fly every start (rows x, y, z, roll, pitch, yaw) for ``steps`` control steps."""
+    vehicle = vehicle or load_vehicle("mola")
+    n = len(starts)
+    params = params or core.make_params(vehicle, n)
+    q0 = euler_to_quat(starts[:, 3], starts[:, 4], starts[:, 5])
+    state = core.initial_state(starts[:, :3], q0, num_thrusters=vehicle.num_thrusters)
+    controller.reset(n)
+    goal = np.asarray(goal, dtype=float)
+    pos = np.empty((steps + 1, n, 3))
+    quat = np.empty((steps + 1, n, 4))
+    pwm_log = np.empty((steps, n, vehicle.num_thrusters))
+    pos[0], quat[0] = state.position, state.quaternion
+    for k in range(steps):
+        pwm = controller.act(state.position, state.quaternion, state.nu, goal, goal_quaternion)
+        pwm = np.clip(np.round(pwm), 1100, 1900)  # integer µs, as on the wire
+        pwm_log[k] = pwm
+        state = core.step(state, pwm, params)
+        pos[k + 1], quat[k + 1] = state.position, state.quaternion
+    e_p, e_th = task.pose_error(pos, quat, goal, goal_quaternion)
+    return Trajectories(position=pos, quaternion=quat, pos_err=e_p, att_err=e_th, pwm=pwm_log)
+
+
+def evaluate(traj: Trajectories, power: PowerModel | None = None) -> metrics.EpisodeMetrics:
+    power = power or PowerModel(16.0)
+    watts = power.watts(traj.pwm).sum(axis=-1)
+    return metrics.episode_metrics(traj.pos_err, traj.att_err, watts)

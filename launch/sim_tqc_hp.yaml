@@ -1,0 +1,14 @@
+description: sim_node (wall clock) + controller_node (tqc-hp, ground-truth navigation) + power_monitor + one mission
+processes:
+  - name: sim
+    command: ["{python}", "-m", "sim_node", "--vehicle", "mola", "--noise", "on"]
+    start_delay: 1.0
+  - name: power
+    command: ["{python}", "-m", "power_monitor", "--voltage", "16"]
+    start_delay: 0.3
+  - name: controller
+    command: ["{python}", "-m", "controller_node", "--controller", "tqc-hp", "--clock", "wall", "--nav", "ground-truth"]
+    start_delay: 1.0
+  - name: mission
+    command: ["{python}", "-m", "auvstack.mission", "--duration", "40"]
+    exits: true
