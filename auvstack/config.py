@@ -44,7 +44,8 @@ class Checker:
         unknown = sorted(set(mapping) - required - set(optional))
         if unknown:
             where = f"{key}.{unknown[0]}" if key else str(unknown[0])
-            self.fail(where, f"unknown key (allowed: {', '.join(sorted(required | set(optional)))})")
+            allowed = ", ".join(sorted(required | set(optional)))
+            self.fail(where, f"unknown key (allowed: {allowed})")
         missing = sorted(required - set(mapping))
         if missing:
             where = f"{key}.{missing[0]}" if key else missing[0]

@@ -138,6 +138,18 @@ class RejectLog:
             self._since_log = 0
 
 
+#: LCM keeps at most 30 undelivered messages per subscription by default and drops the
+#: rest; a lockstep run at thousands of steps per second needs a deeper queue.
+QUEUE_CAPACITY = 100_000
+
+
+def subscribe(lc, channel: str, handler):
+    """lc.subscribe with a deep queue (no silent drops while the process is busy)."""
+    sub = lc.subscribe(channel, handler)
+    sub.set_queue_capacity(QUEUE_CAPACITY)
+    return sub
+
+
 @dataclass
 class SafeSubscriber:
     """Subscribe handlers that never raise: decode or validation failures are counted.
@@ -163,4 +175,4 @@ class SafeSubscriber:
             if reason:
                 self.rejects.reject(chan, reason)
 
-        self.subscriptions.append(self.lc.subscribe(channel, on_message))
+        self.subscriptions.append(subscribe(self.lc, channel, on_message))

@@ -8,11 +8,11 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 import auvlcm
 import navlcm
+import numpy as np
 import senlcm
+
 from auvstack.t200 import PWM_MAX, PWM_MIN
 
 QUATERNION_NORM_TOLERANCE = 1e-3  # a non-unit quaternion beyond this is rejected

@@ -12,10 +12,10 @@ import os
 import sys
 import time
 
-import numpy as np
-
 import auvlcm
 import navlcm
+import numpy as np
+
 from auvstack import DEFAULT_GOAL_POSITION, lcmio, messages, metrics
 from auvstack.cli import OneLineArgumentParser, add_lcm_arguments, run_main
 from auvstack.errors import ConfigError
@@ -74,9 +74,9 @@ def main(argv=None) -> int:
             except Exception:
                 pass
 
-        lc.subscribe(ch.SIM_STATE, on_state)
-        lc.subscribe(ch.POWER, on_power)
-        lc.subscribe(ch.CONTROLLER_STATUS, on_status)
+        lcmio.subscribe(lc, ch.SIM_STATE, on_state)
+        lcmio.subscribe(lc, ch.POWER, on_power)
+        lcmio.subscribe(lc, ch.CONTROLLER_STATUS, on_status)
         reset = auvlcm.sim_reset_t()
         messages.fill_pose(reset.pose, start[:3], euler_to_quat(*start[3:]))
         reset.seed = args.seed

@@ -30,7 +30,8 @@ def quat_to_rotmat(q: np.ndarray) -> np.ndarray:
 def euler_to_quat(roll, pitch, yaw) -> np.ndarray:
     """Quaternion (x, y, z, w) of ZYX Euler angles, R = Rz(yaw) Ry(pitch) Rx(roll)
     (Fossen 2021, eq. 2.18 and 2.83). Broadcasts over its arguments."""
-    roll, pitch, yaw = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (roll, pitch, yaw)))
+    roll, pitch, yaw = np.broadcast_arrays(
+        *(np.asarray(a, dtype=float) for a in (roll, pitch, yaw)))
     cr, sr = np.cos(roll / 2), np.sin(roll / 2)
     cp, sp = np.cos(pitch / 2), np.sin(pitch / 2)
     cy, sy = np.cos(yaw / 2), np.sin(yaw / 2)

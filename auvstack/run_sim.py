@@ -31,8 +31,8 @@ def main(argv=None) -> int:
     def body():
         controller = best_controller() if args.controller == "best" else args.controller
         if controller != "pid":
-            from controller_node.controllers import SHIPPED_POLICIES
             from auvstack.errors import ConfigError
+            from controller_node.controllers import SHIPPED_POLICIES
 
             if not SHIPPED_POLICIES[controller].exists():
                 raise ConfigError(f"controller {controller}: no shipped policy at "

@@ -13,11 +13,11 @@ from __future__ import annotations
 
 import time
 
-import numpy as np
-
 import auvlcm
 import navlcm
+import numpy as np
 import senlcm
+
 from auvstack import DEFAULT_GOAL_POSITION, lcmio, messages
 from auvstack.t200 import PWM_STOP
 from controller_node import task

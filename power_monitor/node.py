@@ -9,9 +9,9 @@ energy and the mean.
 
 from __future__ import annotations
 
+import auvlcm
 import numpy as np
 
-import auvlcm
 from auvstack import lcmio, messages
 from power_monitor.model import EnergyIntegrator, PowerModel
 

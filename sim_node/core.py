@@ -316,7 +316,9 @@ def _rhs_batch(x, f_ss, M_inv, mass, r_g, I_o, MA, Dl, Dq, W, B, r_b, T, ts, tau
              out[i])
 
 
-_PARALLEL_MIN_BATCH = 32
+# Below this batch size one thread is faster than numba's thread pool (whose threads
+# spin and slow down badly when the machine is oversubscribed, e.g. during training).
+_PARALLEL_MIN_BATCH = 512
 
 
 def _kernel_args(params: Params):

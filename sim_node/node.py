@@ -11,9 +11,9 @@ from __future__ import annotations
 
 import time
 
+import auvlcm
 import numpy as np
 
-import auvlcm
 from auvstack import CONTROL_PERIOD_S, lcmio, messages
 from auvstack.t200 import PWM_STOP
 from sim_node.simulator import Simulator

@@ -6,14 +6,14 @@ import filecmp
 import shutil
 import subprocess
 
-import pytest
-from conftest import ROOT
-
 import auvlcm
 import geolcm
 import navlcm
+import pytest
 import senlcm
 import stdlcm
+from conftest import ROOT
+
 from auvstack import lcmtypes_tool
 from auvstack.lcmio import SafeSubscriber  # noqa: F401  (import check)
 

@@ -1,0 +1,87 @@
+"""Allocation, PWM inversion, attitude error and the cascaded PID (pure functions)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+from auvstack.rotations import attitude_error, euler_to_quat, quat_to_rotmat
+from auvstack.t200 import ThrustInverse, load_table, thrust_from_pwm
+from auvstack.vehicle import load_vehicle
+from controller_node.allocation import Allocator
+from controller_node.pid import START_GAINS, CascadedPID, load_gains
+
+
+@pytest.fixture(scope="module")
+def mola():
+    return load_vehicle("mola")
+
+
+def test_unsaturated_allocation_reproduces_the_wrench(mola):
+    alloc = Allocator(mola)
+    rng = np.random.default_rng(0)
+    tau = rng.normal(0, 5, (50, 6))
+    f = alloc.forces(tau)
+    assert np.all(f <= alloc.f_max) and np.all(f >= alloc.f_min)
+    np.testing.assert_allclose(f @ mola.T.T, tau, atol=1e-9)
+
+
+def test_saturated_allocation_keeps_the_wrench_direction(mola):
+    alloc = Allocator(mola)
+    tau = np.array([[400.0, -100.0, 250.0, 20.0, -30.0, 10.0]])
+    f = alloc.forces(tau)
+    assert np.max(f) <= alloc.f_max + 1e-9 and np.min(f) >= alloc.f_min - 1e-9
+    got = f @ mola.T.T
+    cos = np.dot(got[0], tau[0]) / (np.linalg.norm(got[0]) * np.linalg.norm(tau[0]))
+    assert cos == pytest.approx(1.0, abs=1e-12)
+    assert np.isclose(np.max(f), alloc.f_max) or np.isclose(np.min(f), alloc.f_min)
+
+
+def test_pwm_inversion_round_trips_through_the_thrust_curve():
+    table = load_table(16)
+    inv = ThrustInverse.from_table(table)
+    forces = np.concatenate([np.linspace(inv.max_reverse_n, -0.5, 50),
+                             np.linspace(0.5, inv.max_forward_n, 50)])
+    np.testing.assert_allclose(thrust_from_pwm(inv.pwm(forces), table), forces, atol=0.05)
+    assert inv.pwm(np.array([0.0]))[0] == 1500.0
+    lo, hi = table.dead_band
+    assert inv.pwm(np.array([1e-3]))[0] >= hi  # dead-band compensation
+    assert inv.pwm(np.array([-1e-3]))[0] <= lo
+
+
+def test_attitude_error_matches_an_independent_axis_angle():
+    rng = np.random.default_rng(1)
+    q = Rotation.random(200, random_state=2).as_quat()  # x, y, z, w
+    qd = Rotation.random(200, random_state=3).as_quat()
+    e = attitude_error(q, qd)
+    ref = (Rotation.from_quat(q).inv() * Rotation.from_quat(qd)).as_rotvec()
+    np.testing.assert_allclose(e, ref, atol=1e-9)
+    del rng
+    # and against the matrix logarithm of R^T R_d, away from angle π
+    from scipy.linalg import logm
+
+    for i in range(5):
+        M = quat_to_rotmat(q[i]).T @ quat_to_rotmat(qd[i])
+        L = np.real(logm(M))
+        if np.linalg.norm(e[i]) < 3.0:
+            np.testing.assert_allclose([L[2, 1], L[0, 2], L[1, 0]], e[i], atol=1e-6)
+
+
+def test_pid_pushes_towards_the_goal_and_is_saturated(mola):
+    pid = CascadedPID(mola, load_gains(START_GAINS))
+    pid.reset(1)
+    q = euler_to_quat(0, 0, 0)[None]
+    tau = pid.wrench(np.array([[-5.0, 0, 4.0]]), q, np.zeros((1, 6)), np.array([0, 0, 4.0]),
+                     np.array([0, 0, 0, 1.0]))
+    assert tau[0, 0] > 0 and abs(tau[0, 1]) < 1e-9
+    assert np.all(np.abs(tau) <= pid.gains.inner.output_limit + 1e-12)
+
+
+def test_gains_file_errors_name_the_key(tmp_path):
+    from auvstack.errors import ConfigError
+
+    bad = tmp_path / "g.yaml"
+    bad.write_text(START_GAINS.read_text().replace("kp: [0.5", "kq: [0.5", 1))
+    with pytest.raises(ConfigError, match="outer.kq"):
+        load_gains(bad)

@@ -1,0 +1,73 @@
+"""Real processes over UDP multicast (run inside a network namespace: make test ISOLATE=1)."""
+
+from __future__ import annotations
+
+import auvlcm
+import numpy as np
+from conftest import Bus, run_lockstep_episode, start_lockstep_stack
+
+from auvstack.rotations import attitude_error
+from auvstack.vehicle import load_vehicle
+from controller_node.controllers import PIDController
+from evaluation.rollout import FIG3_START, rollout
+
+GOAL = np.array([0.0, 0.0, 4.0])
+
+
+def positions(states):
+    p = np.array([[s.pose.position.x, s.pose.position.y, s.pose.position.z] for s in states])
+    q = np.array([[s.pose.orientation.x, s.pose.orientation.y, s.pose.orientation.z,
+                   s.pose.orientation.w] for s in states])
+    return p, q
+
+
+def test_pid_settles_from_fig3_start_over_lcm_and_equals_in_process(procs, lcm_url):
+    start_lockstep_stack(procs, lcm_url, "pid", noise="off")
+    bus = Bus(lcm_url)
+    states = run_lockstep_episode(bus, FIG3_START, 800)
+    p, q = positions(states)
+    e_final = np.linalg.norm(p[-1] - GOAL)
+    th_final = np.linalg.norm(attitude_error(q[-1:], np.array([[0, 0, 0, 1.0]]))[0])
+    assert e_final < 0.3 and th_final < 0.2
+    # The middleware path and the in-process path are the same system.
+    v = load_vehicle("mola")
+    traj = rollout(PIDController(v), np.array([FIG3_START]), v, steps=800)
+    np.testing.assert_allclose(p, traj.position[:, 0], rtol=0, atol=1e-9)
+    power = bus.decoded("MOLA.POWER", auvlcm.power_t)
+    assert power and power[-1].energy_j > 0
+
+
+def test_same_seed_gives_a_bitwise_identical_state_stream(procs, lcm_url):
+    """Noise on, seed fixed, the same PWM sequence: SIM_STATE and sensors repeat exactly."""
+    streams = []
+    for run in range(2):
+        port = lcm_url.split(":")[-1].split("?")[0]
+        url = lcm_url.replace(f":{port}?", f":{41000 + run}?")
+        sim = procs.python("-m", "sim_node", "--lockstep", "--noise", "on", "--seed", "7",
+                           "--lcm-url", url)
+        bus = Bus(url)
+        seq = {}
+
+        def on_tick(chan, data, bus=bus):
+            t = auvlcm.sim_tick_t.decode(data)
+            m = auvlcm.thruster_pwm_t()
+            m.header.timestamp = t.header.timestamp
+            m.num_thrusters = 8
+            k = int(t.step)
+            m.pwm_us = [int(1500 + 300 * np.sin(0.05 * k + j)) for j in range(8)]
+            seq[k] = m.pwm_us
+            bus.lc.publish("MOLA.THRUSTER_PWM", m.encode())
+
+        from auvstack.lcmio import subscribe
+
+        subscribe(bus.lc, "MOLA.SIM_TICK", on_tick)
+        bus.spin(0.3)
+        bus.publish("MOLA.SIM_RESET", __import__("conftest").sim_reset_msg(FIG3_START, seed=3))
+        bus.clear()
+        bus.wait_for(lambda: len(bus.received.get("MOLA.SIM_STATE", [])) > 200, 30, "200 steps")
+        streams.append({ch: bus.received[ch][:40] for ch in
+                        ("MOLA.SIM_STATE", "MOLA.IMU", "MOLA.DVL", "MOLA.DEPTH")})
+        sim.terminate()
+        sim.wait(5)
+    for ch in streams[0]:
+        assert streams[0][ch] == streams[1][ch], ch

@@ -1,0 +1,107 @@
+"""power_monitor: the fit's accuracy and shape, energy integration, node and logs."""
+
+from __future__ import annotations
+
+import auvlcm
+import numpy as np
+import pytest
+from conftest import run_cli
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from auvstack.t200 import load_table
+from power_monitor.model import EnergyIntegrator, PowerModel, fit, fit_path, fit_report, load_fit
+from power_monitor.node import PowerMonitor
+
+
+def test_fit_accuracy_at_16v_meets_the_targets():
+    table = load_table(16)
+    report = fit_report(fit(table), table)
+    assert report["points"] == 201
+    assert report["rmse_w"] <= 2.0
+    assert report["max_error_w"] <= 12.0
+
+
+def test_shipped_fits_are_what_the_fit_command_produces():
+    for v in (12, 14, 16, 18, 20):
+        shipped = load_fit(fit_path(v))
+        fresh = fit(load_table(v))
+        np.testing.assert_allclose(shipped.forward, fresh.forward, rtol=1e-12)
+        np.testing.assert_allclose(shipped.reverse, fresh.reverse, rtol=1e-12)
+
+
+def test_zero_inside_dead_band_continuous_and_monotone():
+    model = PowerModel(16)
+    lo, hi = model.fit.dead_band
+    band = np.arange(lo, hi + 1)
+    assert np.all(model.watts(band) == 0.0)
+    assert model.watts(np.array([hi + 0.001]))[0] < 1e-3  # continuous at the edges
+    assert model.watts(np.array([lo - 0.001]))[0] < 1e-3
+    fwd = model.watts(np.arange(1500, 1901))
+    rev = model.watts(np.arange(1500, 1099, -1))
+    assert np.all(np.diff(fwd) >= 0) and np.all(np.diff(rev) >= 0)
+    assert np.all(model.watts(np.arange(1100, 1901)) >= 0)
+
+
+def test_table_mode_reproduces_the_measurements():
+    table = load_table(16)
+    model = PowerModel(16, mode="table")
+    np.testing.assert_allclose(model.watts(table.pwm_us), table.power_w)
+
+
+def test_out_of_range_pwm_is_clamped_like_an_esc():
+    model = PowerModel(16)
+    assert model.watts(np.array([2500.0]))[0] == model.watts(np.array([1900.0]))[0]
+    assert model.watts(np.array([0.0]))[0] == model.watts(np.array([1100.0]))[0]
+
+
+def test_energy_integration_holds_each_command_and_rejects_bad_intervals():
+    e = EnergyIntegrator(2, cap_s=0.5)
+    e.update(0, np.array([10.0, 0.0]))
+    e.update(100_000, np.array([20.0, 5.0]))  # 0.1 s of 10 W
+    assert np.allclose(e.energy_j, [1.0, 0.0])
+    e.update(100_000, np.array([99.0, 99.0]))  # duplicate stamp: nothing integrated
+    assert np.allclose(e.energy_j, [1.0, 0.0])
+    e.update(50_000, np.array([20.0, 5.0]))  # going backwards: nothing integrated
+    assert np.allclose(e.energy_j, [1.0, 0.0])
+    e.update(2_100_000, np.array([0.0, 0.0]))  # 2 s gap, capped at the 0.5 s watchdog
+    assert np.allclose(e.energy_j, [1.0 + 20 * 0.5, 5 * 0.5])
+    assert e.mean_w == pytest.approx(np.sum(e.energy_j) / 0.6)
+
+
+def _pwm(values, stamp, n=None):
+    m = auvlcm.thruster_pwm_t()
+    m.header.timestamp = stamp
+    m.num_thrusters = len(values) if n is None else n
+    m.pwm_us = list(values)
+    return m
+
+
+def test_monitor_counts_wrong_counts_and_clamps_out_of_range():
+    mon = PowerMonitor(PowerModel(16))
+    assert isinstance(mon.on_pwm(_pwm([1600] * 7, 0)), str)  # wrong thruster count
+    out = mon.on_pwm(_pwm([2000] + [1500] * 7, 0))
+    assert not isinstance(out, str)
+    assert mon.clamped == 1
+    assert out.thruster_w[0] == pytest.approx(float(PowerModel(16).watts(np.array([1900.0]))[0]))
+    assert all(np.isfinite(out.thruster_w))
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.binary(max_size=200))
+def test_any_bytes_are_decoded_or_rejected_never_raised(data):
+    mon = PowerMonitor(PowerModel(16))
+    try:
+        msg = auvlcm.thruster_pwm_t.decode(data)
+    except Exception:
+        return  # the node's SafeSubscriber counts this
+    out = mon.on_pwm(msg)
+    if not isinstance(out, str):
+        assert np.isfinite(out.total_w) and out.total_w >= 0
+
+
+def test_cli_bad_voltage_and_missing_log_exit_2(tmp_path):
+    r = run_cli("-m", "power_monitor", "--voltage", "17")
+    assert r.returncode == 2 and "17" in r.stderr and len(r.stderr.strip().splitlines()) == 1
+    r = run_cli("-m", "power_monitor", "--log", str(tmp_path / "missing.lcmlog"))
+    assert r.returncode == 2 and "missing.lcmlog" in r.stderr
