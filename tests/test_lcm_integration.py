@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import auvlcm
 import numpy as np
-from conftest import Bus, run_lockstep_episode, start_lockstep_stack
+from conftest import Bus, run_lockstep_episode, sim_reset_msg, start_lockstep_stack
 
 from auvstack.rotations import attitude_error
 from auvstack.vehicle import load_vehicle
@@ -46,8 +46,6 @@ def test_same_seed_gives_a_bitwise_identical_state_stream(procs, lcm_url):
         sim = procs.python("-m", "sim_node", "--lockstep", "--noise", "on", "--seed", "7",
                            "--lcm-url", url)
         bus = Bus(url)
-        seq = {}
-
         def on_tick(chan, data, bus=bus):
             t = auvlcm.sim_tick_t.decode(data)
             m = auvlcm.thruster_pwm_t()
@@ -55,16 +53,16 @@ def test_same_seed_gives_a_bitwise_identical_state_stream(procs, lcm_url):
             m.num_thrusters = 8
             k = int(t.step)
             m.pwm_us = [int(1500 + 300 * np.sin(0.05 * k + j)) for j in range(8)]
-            seq[k] = m.pwm_us
             bus.lc.publish("MOLA.THRUSTER_PWM", m.encode())
 
         from auvstack.lcmio import subscribe
 
         subscribe(bus.lc, "MOLA.SIM_TICK", on_tick)
         bus.spin(0.3)
-        bus.publish("MOLA.SIM_RESET", __import__("conftest").sim_reset_msg(FIG3_START, seed=3))
+        bus.publish("MOLA.SIM_RESET", sim_reset_msg(FIG3_START, seed=3))
         bus.clear()
-        bus.wait_for(lambda: len(bus.received.get("MOLA.SIM_STATE", [])) > 200, 30, "200 steps")
+        bus.wait_for(lambda b=bus: len(b.received.get("MOLA.SIM_STATE", [])) > 200, 30,
+                     "200 steps")
         streams.append({ch: bus.received[ch][:40] for ch in
                         ("MOLA.SIM_STATE", "MOLA.IMU", "MOLA.DVL", "MOLA.DEPTH")})
         sim.terminate()
