@@ -129,6 +129,8 @@ class AUVVecEnv(VecEnv):
     ``info['terminal_observation']`` and ``info['TimeLimit.truncated']`` is True.
     """
 
+    render_mode = None
+
     def __init__(self, n: int, config: EnvConfig | None = None, seed: int | None = None):
         self.batch = AUVBatch(n, config or EnvConfig(), seed)
         obs_space = gym.spaces.Box(-1.0, 1.0, (task.OBS_DIM,), dtype=np.float32)

@@ -1,0 +1,71 @@
+"""The gymnasium env, the paper's reward, training smoke run, export equivalence."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+from controller_node import task
+from controller_node.env import AUVEnv, AUVVecEnv, EnvConfig
+from controller_node.policy_export import MLPPolicy, export
+
+
+def test_env_checker_passes():
+    check_env(AUVEnv(), skip_render_check=True)
+
+
+def test_reward_terms_by_hand():
+    e_p = np.array([[1.0, -2.0, 0.5]])
+    e_th = np.array([[0.3, 0.0, -0.4]])  # θ = 0.5
+    a = np.full((1, 8), 0.5)
+    a_prev = np.full((1, 8), 0.25)
+    hp = task.reward(e_p, e_th, a, a_prev, task.TQC_HP)
+    assert hp[0] == pytest.approx(-4 * 1 - 4 * 2 - 3 * 0.5 - 1.8 * 0.5 - 1.0 * 8 * 0.25)
+    ea = task.reward(e_p, e_th, a, a_prev, task.TQC_EA, scale=0.1)
+    assert ea[0] == pytest.approx(0.1 * (-4 - 8 - 1.5 - 1.7 * 0.5 - 0.8 * 2 - 0.3 * 4))
+
+
+def test_observations_stay_in_bounds_under_random_actions():
+    env = AUVVecEnv(32, EnvConfig(start_distribution="paper"), seed=3)
+    obs = env.reset()
+    rng = np.random.default_rng(0)
+    for _ in range(200):
+        obs, r, d, info = env.step(rng.uniform(-1, 1, (32, 8)).astype(np.float32))
+        assert obs.shape == (32, 20) and np.all(np.abs(obs) <= 1.0) and np.all(np.isfinite(r))
+
+
+def test_paper_start_distribution_is_between_the_boxes():
+    pos, q = task.sample_starts_paper(np.random.default_rng(0), 2000)
+    rel = np.max(np.abs(pos - np.array([0, 0, 4.0])), axis=1)
+    assert np.all(rel > 1.5) and np.all(rel <= 3.0)
+    np.testing.assert_allclose(np.linalg.norm(q, axis=1), 1.0)
+
+
+def test_episodes_truncate_at_800_steps_with_terminal_observation():
+    env = AUVVecEnv(2, EnvConfig(episode_steps=5), seed=0)
+    env.reset()
+    for k in range(5):
+        obs, r, done, info = env.step(np.zeros((2, 8), np.float32))
+    assert done.all() and info[0]["TimeLimit.truncated"] and "terminal_observation" in info[0]
+
+
+def test_smoke_training_and_export_equivalence(tmp_path):
+    from sb3_contrib import TQC
+
+    env = AUVVecEnv(4, EnvConfig(), seed=0)
+    model = TQC("MlpPolicy", env, learning_starts=500, batch_size=64, seed=0, device="cpu",
+                policy_kwargs=dict(net_arch=[32, 32], n_quantiles=5))
+    model.learn(2000)
+    path = export(model, tmp_path / "p.safetensors", {"test": True})
+    policy = MLPPolicy.load(path)
+    obs = np.random.default_rng(1).uniform(-1, 1, (1000, 20)).astype(np.float32)
+    expected, _ = model.predict(obs, deterministic=True)
+    np.testing.assert_allclose(policy(obs), expected, atol=1e-5)
+    assert policy.metadata == {"test": True}
+
+
+def test_domain_randomization_changes_parameters():
+    env = AUVVecEnv(8, EnvConfig(domain_randomization=True), seed=0)
+    env.reset()
+    assert np.std(env.batch.params.mass) > 0 and np.std(env.batch.params.thrust_scale) > 0
