@@ -52,7 +52,8 @@ class ControllerNode:
         self.truth = None  # (p, q, nu)
         self.stamps: dict[str, int] = {}
         self.bad: dict[str, str] = {}
-        self.dr = DeadReckoning(vehicle.sensors.dvl["position"], vehicle.g, initial_fix)
+        self.dr = DeadReckoning(vehicle.sensors.dvl["position"], vehicle.g,
+                                np.asarray(initial_fix, dtype=float)[None])
         self.dvl_fresh = False
         controller.reset(1)
         subs = lcmio.SafeSubscriber(lc, self.rejects)
@@ -97,7 +98,7 @@ class ControllerNode:
         def take():
             v, _alt = messages.dvl_from_msg(msg)
             self.dr.on_dvl(v)
-            self.dvl_fresh = True
+            self.dvl_fresh = v is not None
             self.stamps["dvl"] = self._receipt(msg)
         return self._guard("dvl", take)
 
@@ -121,7 +122,7 @@ class ControllerNode:
         except messages.BadMessage as err:
             return str(err)
         self.controller.reset(1)
-        self.dr.fix(p, nu, q)
+        self.dr.fix(p[None], nu[None], q[None])
         self.truth = None
         self.stamps.clear()
         return None
@@ -147,7 +148,7 @@ class ControllerNode:
             return self.truth, OK
         self.dr.predict(now_us, self.dvl_fresh)
         self.dvl_fresh = False
-        return (self.dr.position.copy(), self.dr.quaternion.copy(), self.dr.nu), OK
+        return (self.dr.position[0].copy(), self.dr.quaternion[0].copy(), self.dr.nu[0]), OK
 
     def control_step(self, stamp_us: int, t_start: float) -> None:
         now_us = stamp_us

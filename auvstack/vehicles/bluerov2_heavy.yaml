@@ -31,7 +31,7 @@ thrusters:
     - {name: T7, position: [-0.12079, 0.21757, 0.0], direction: [0.0, 0.0, -1.0]}
     - {name: T8, position: [-0.12, -0.218, 0.0], direction: [0.0, 0.0, -1.0]}
 environment:
-  seabed_depth: 30.0
+  seabed_depth: 20.0
   atmospheric_pressure: 1013.25
 sensors:
   dvl:

@@ -55,7 +55,7 @@ thrusters:
     - {name: RBU, position: [-0.30, 0.182, -0.105], rpy_deg: [0, 45, -135], inverted: true}
     - {name: RBD, position: [-0.30, 0.182, 0.105], rpy_deg: [0, -45, -135], inverted: false}
 environment:
-  seabed_depth: 50.0           # m, flat seabed (DVL ranges and altitude)
+  seabed_depth: 20.0           # m, flat seabed (DVL ranges and altitude; within the 40 m DVL range)
   atmospheric_pressure: 1013.25  # mbar
 sensors:
   # Rates at or below the 20 Hz control rate are sampled at control steps; the

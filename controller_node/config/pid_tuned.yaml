@@ -1,15 +1,99 @@
-# Starting gains of the cascaded PID (hand-set from the MOLA model's mass and inertia:
-# inner-loop time constants ~0.5 s, outer loop ~2 s). `make tune-pid` improves them
-# into pid_tuned.yaml. Order of every list: x, y, z (surge, sway, heave), roll, pitch, yaw.
-outer:   # pose error -> body velocity setpoint (1/s, 1/s^2, -)
-  kp: [0.5, 0.5, 0.5, 1.0, 1.0, 1.0]
-  ki: [0.02, 0.02, 0.02, 0.02, 0.02, 0.02]
-  kd: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
-  integral_limit: [2.0, 2.0, 2.0, 1.0, 1.0, 1.0]
-  output_limit: [0.5, 0.5, 0.5, 0.8, 0.8, 0.8]    # m/s, rad/s
-inner:   # twist error -> wrench (N per m/s, N m per rad/s)
-  kp: [60.0, 80.0, 80.0, 4.0, 6.0, 6.0]
-  ki: [5.0, 5.0, 5.0, 0.5, 0.5, 0.5]
-  kd: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
-  integral_limit: [20.0, 20.0, 20.0, 5.0, 5.0, 5.0]
-  output_limit: [150.0, 150.0, 150.0, 30.0, 30.0, 30.0]   # N, N m
+outer:
+  kp:
+  - 1.1769095291987557
+  - 1.1769095291987557
+  - 1.1769095291987557
+  - 3.4476457176421365
+  - 3.4476457176421365
+  - 3.4476457176421365
+  ki:
+  - 0.01622267927537023
+  - 0.01622267927537023
+  - 0.01622267927537023
+  - 0.008281260838941384
+  - 0.008281260838941384
+  - 0.008281260838941384
+  kd:
+  - 0.0
+  - 0.0
+  - 0.0
+  - 0.0
+  - 0.0
+  - 0.0
+  integral_limit:
+  - 2.0
+  - 2.0
+  - 2.0
+  - 1.0
+  - 1.0
+  - 1.0
+  output_limit:
+  - 1.3614782930739444
+  - 1.3614782930739444
+  - 1.3614782930739444
+  - 1.7397050300821197
+  - 1.7397050300821197
+  - 1.7397050300821197
+inner:
+  kp:
+  - 145.98207032387825
+  - 194.64276043183764
+  - 194.64276043183764
+  - 14.182299384630328
+  - 21.273449076945493
+  - 21.273449076945493
+  ki:
+  - 5.168230433086203
+  - 5.168230433086203
+  - 5.168230433086203
+  - 0.12875588124165793
+  - 0.12875588124165793
+  - 0.12875588124165793
+  kd:
+  - 24.81848815640029
+  - 33.09131754186705
+  - 33.09131754186705
+  - 2.6471103345223277
+  - 3.9706655017834915
+  - 3.9706655017834915
+  integral_limit:
+  - 20.0
+  - 20.0
+  - 20.0
+  - 5.0
+  - 5.0
+  - 5.0
+  output_limit:
+  - 150.0
+  - 150.0
+  - 150.0
+  - 30.0
+  - 30.0
+  - 30.0
+tuning:
+  procedure: scipy.optimize.differential_evolution over 12 structured factors (controller_node/tune.py
+    docstring)
+  seed: 0
+  starts: 64
+  start_seed: 12345
+  maxiter: 6
+  popsize: 5
+  objective: mean(RMSE_x + RMSE_y + RMSE_z + RMSE_theta + 0.02 t_s), unsettled t_s
+    = 40 s
+  objective_start_gains: 2.11998
+  objective_tuned: 1.4968
+  evaluations: 455
+  wall_time_s: 297.0
+  factors:
+  - 1.235
+  - 1.78561
+  - -0.30199
+  - -1.27208
+  - 1.28276
+  - 1.82602
+  - 0.04774
+  - -1.95729
+  - 0.17001
+  - 0.18665
+  - 1.36148
+  - 1.73971

@@ -1,0 +1,228 @@
+"""``make eval``: the paper's 729-episode protocol in-process, Table II, Figs. 3-5, robustness.
+
+    python -m evaluation [--controllers pid,tqc-hp,tqc-ea] [--robustness] [--out results]
+
+Every controller flies all 729 starts at once on the batched core (the dynamics of
+sim_node), noise off and ground-truth navigation as in the paper's evaluation. Writes
+``results/table2.md``, ``results/episodes.csv``, ``results/summary.json`` and the figures.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from auvstack.cli import OneLineArgumentParser, run_main
+from auvstack.vehicle import load_vehicle
+from controller_node.controllers import load_controller
+from evaluation.rollout import evaluate, fig3_index, paper_grid, rollout
+from power_monitor.model import PowerModel
+from sim_node import core
+
+ROOT = Path(__file__).resolve().parent.parent
+LABELS = {"pid": "PID", "tqc-hp": "TQC-HP", "tqc-ea": "TQC-EA"}
+PAPER = {  # Boré et al., Table II (mean ± std over 729 episodes) and Fig. 5 (relative power)
+    "PID": {"rmse_x": (0.99, 0.73), "rmse_y": (1.01, 0.74), "rmse_z": (0.50, 0.32),
+            "rmse_theta": (0.36, 0.15), "settling_time_s": (15.67, 9.52)},
+    "TQC-HP": {"rmse_x": (0.96, 0.64), "rmse_y": (1.00, 0.66), "rmse_z": (0.36, 0.19),
+               "rmse_theta": (0.32, 0.08), "settling_time_s": (8.28, 1.95)},
+    "TQC-EA": {"rmse_x": (1.14, 0.74), "rmse_y": (1.18, 0.76), "rmse_z": (0.42, 0.26),
+               "rmse_theta": (0.41, 0.14), "settling_time_s": (21.95, 11.15)},
+}
+PAPER_POWER_VS_PID = {"PID": "1.00", "TQC-HP": "+10 %", "TQC-EA": "-30 %"}
+ROWS = [("rmse_x", "x-axis RMSE (m)"), ("rmse_y", "y-axis RMSE (m)"), ("rmse_z", "z-axis RMSE (m)"),
+        ("rmse_theta", "θ RMSE (rad)"), ("settling_time_s", "t_s (s), settled episodes"),
+        ("mean_power_w", "average power (W)")]
+
+
+def run_controllers(names, vehicle, params_factory=None, steps=800):
+    grid = paper_grid()
+    power = PowerModel(vehicle.supply_voltage)
+    out = {}
+    for name in names:
+        ctrl = load_controller(name, vehicle)
+        params = params_factory(len(grid)) if params_factory else None
+        t0 = time.perf_counter()
+        traj = rollout(ctrl, grid, vehicle, params, steps)
+        wall = time.perf_counter() - t0
+        out[LABELS.get(name, name)] = (traj, evaluate(traj, power), wall)
+    return out
+
+
+def fmt(mean_std):
+    m, s = mean_std
+    return f"{m:.2f} ± {s:.2f}"
+
+
+def table2(results) -> str:
+    names = list(results)
+    lines = ["| metric | " + " | ".join(f"{n} (ours)" for n in names) + " | " +
+             " | ".join(f"{n} (paper)" for n in names if n in PAPER) + " |",
+             "|---" * (1 + len(names) + sum(n in PAPER for n in names)) + "|"]
+    for key, label in ROWS:
+        ours = [fmt(results[n][1].summary()[key]) for n in names]
+        paper = []
+        for n in names:
+            if n in PAPER:
+                paper.append(fmt(PAPER[n][key]) if key in PAPER[n] else
+                             f"{PAPER_POWER_VS_PID[n]} vs PID")
+        lines.append(f"| {label} | " + " | ".join(ours) + " | " + " | ".join(paper) + " |")
+    settled = [f"{results[n][1].summary()['settled']}/729" for n in names]
+    lines.append("| settled episodes | " + " | ".join(settled) + " | " +
+                 " | ".join("–" for n in names if n in PAPER) + " |")
+    if "PID" in results:
+        pid_p = results["PID"][1].summary()["mean_power_w"][0]
+        rel = [f"{100 * (results[n][1].summary()['mean_power_w'][0] / pid_p - 1):+.0f} %"
+               for n in names]
+        lines.append("| power vs PID | " + " | ".join(rel) + " | " +
+                     " | ".join(PAPER_POWER_VS_PID[n] for n in names if n in PAPER) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def write_csv(results, path: Path):
+    grid = paper_grid()
+    with path.open("w", newline="") as f:
+        w = csv.writer(f)
+        fields = list(next(iter(results.values()))[1].FIELDS)
+        w.writerow(["controller", "episode", "x0", "y0", "z0", "roll0", "pitch0", "yaw0", *fields])
+        for name, (_, m, _) in results.items():
+            for i, row in enumerate(m.rows()):
+                w.writerow([name, i, *[f"{v:.6g}" for v in grid[i]],
+                            *[f"{row[k]:.9g}" for k in fields]])
+
+
+def figures(results, out: Path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    i = fig3_index()
+    t = np.arange(801) * 0.05
+    fig, axes = plt.subplots(4, 1, figsize=(7, 8), sharex=True)
+    for name, (traj, _, _) in results.items():
+        p = traj.position[:, i]
+        th = np.linalg.norm(traj.att_err[:, i], axis=-1)
+        for ax, series, lab in zip(axes, [p[:, 0], p[:, 1], p[:, 2], th],
+                                   ["x (m)", "y (m)", "z (m)", "θ (rad)"]):
+            ax.plot(t, series, label=name)
+            ax.set_ylabel(lab)
+            ax.grid(alpha=0.3)
+    axes[0].legend()
+    axes[-1].set_xlabel("time (s)")
+    fig.suptitle("Fig. 3: start (-5, -5, 6 m; -π/2, π/2, -π/2) to goal (0, 0, 4 m)")
+    fig.tight_layout()
+    fig.savefig(out / "fig3_episode.png", dpi=100)
+    plt.close(fig)
+
+    fig = plt.figure(figsize=(6, 5))
+    ax = fig.add_subplot(projection="3d")
+    for name, (traj, _, _) in results.items():
+        p = traj.position[:, i]
+        ax.plot(p[:, 0], p[:, 1], p[:, 2], label=name)
+    ax.scatter([0], [0], [4], marker="*", s=120, color="k", label="goal")
+    ax.set_xlabel("x N (m)")
+    ax.set_ylabel("y E (m)")
+    ax.set_zlabel("z down (m)")
+    ax.invert_zaxis()
+    ax.legend()
+    ax.set_title("Fig. 4: 3-D trajectories, Fig. 3 episode")
+    fig.tight_layout()
+    fig.savefig(out / "fig4_trajectory3d.png", dpi=100)
+    plt.close(fig)
+
+    fig, ax = plt.subplots(figsize=(5, 4))
+    names = list(results)
+    means = [results[n][1].summary()["mean_power_w"][0] for n in names]
+    stds = [results[n][1].summary()["mean_power_w"][1] for n in names]
+    ax.bar(names, means, yerr=stds, capsize=6, color=["C0", "C1", "C2"][:len(names)])
+    ax.set_ylabel("average electrical power (W)")
+    ax.set_title("Fig. 5: average power over 729 episodes (± std)")
+    ax.grid(axis="y", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(out / "fig5_power.png", dpi=100)
+    plt.close(fig)
+
+
+def robustness(names, vehicle) -> str:
+    """PID gains and policies unchanged; the same 729 grid under four perturbations."""
+    from evaluation.dead_reckoning import rollout_dead_reckoning
+
+    cases = {
+        "(a) 2 kg payload 0.1 m below CG": (vehicle.with_payload(2.0, vehicle.r_g + [0, 0, 0.1]),
+                                             None),
+        "(b) thruster 1 failed": (vehicle, lambda v, n: core.make_params(
+            v, n, thrust_scale=np.array([0.0] + [1.0] * 7))),
+        "(c) 0.2 m/s current from the north": (vehicle, lambda v, n: core.make_params(
+            v, n, current_ned=(-0.2, 0.0, 0.0))),
+    }
+    lines = ["| case | controller | RMSE x (m) | RMSE y (m) | RMSE z (m) | θ RMSE (rad) | "
+             "t_s (s) | settled | power (W) |", "|---|---|---|---|---|---|---|---|---|"]
+
+    def row(case, name, m):
+        s = m.summary()
+        lines.append(f"| {case} | {name} | {fmt(s['rmse_x'])} | {fmt(s['rmse_y'])} | "
+                     f"{fmt(s['rmse_z'])} | {fmt(s['rmse_theta'])} | {fmt(s['settling_time_s'])}"
+                     f" | {s['settled']}/729 | {fmt(s['mean_power_w'])} |")
+
+    for case, (v, factory) in cases.items():
+        res = run_controllers(names, v, (lambda n, v=v, f=factory: f(v, n)) if factory else None)
+        for name, (_, m, _) in res.items():
+            row(case, name, m)
+    grid = paper_grid()
+    power = PowerModel(vehicle.supply_voltage)
+    for name in names:
+        traj = rollout_dead_reckoning(load_controller(name, vehicle), grid, vehicle, seed=0)
+        row("(d) sensor noise + dead reckoning", LABELS[name], evaluate(traj, power))
+    return "\n".join(lines) + "\n"
+
+
+def main(argv=None) -> int:
+    p = OneLineArgumentParser(prog="evaluation", description=__doc__)
+    p.add_argument("--controllers", default="pid,tqc-hp,tqc-ea")
+    p.add_argument("--out", default=str(ROOT / "results"))
+    p.add_argument("--robustness", action="store_true", help="also the robustness table")
+    p.add_argument("--no-figures", action="store_true")
+    args = p.parse_args(argv)
+
+    def body():
+        names = [n.strip() for n in args.controllers.split(",") if n.strip()]
+        out = Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        vehicle = load_vehicle("mola")
+        t0 = time.perf_counter()
+        results = run_controllers(names, vehicle)
+        wall = time.perf_counter() - t0
+        table = table2(results)
+        timing = ", ".join(f"{n} {r[2]:.1f} s" for n, r in results.items())
+        header = ("# Table II on our simulator (729 episodes, noise off, ground truth)\n\n"
+                  "Command: `make eval` (python -m evaluation). Settling: ‖e_p‖ ≤ 0.25 m and "
+                  "θ ≤ 0.15 rad from t_s to the end of the 40 s episode.\n\n")
+        (out / "table2.md").write_text(header + table + f"\nWall time: {wall:.1f} s ({timing}).\n")
+        write_csv(results, out / "episodes.csv")
+        summary = {n: r[1].summary() for n, r in results.items()}
+        summary["_wall_time_s"] = round(wall, 2)
+        (out / "summary.json").write_text(json.dumps(summary, indent=2))
+        print(table)
+        print(f"in-process evaluation of {len(names)} controllers x 729 episodes: {wall:.1f} s "
+              f"({timing})")
+        if not args.no_figures:
+            figures(results, out)
+        if args.robustness:
+            rob = robustness(names, vehicle)
+            (out / "robustness.md").write_text(
+                "# Robustness (PID gains and policies unchanged, 729 grid)\n\n"
+                "Command: `make eval ARGS=--robustness`.\n\n" + rob)
+            print(rob)
+        return 0
+
+    return run_main("evaluation", body)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
