@@ -21,7 +21,7 @@ RUN =
 endif
 
 .PHONY: all venv run-sim test lcmtypes spy replay bench bench-sim bench-power lint fit-power \
-        tune-pid train-hp train-ea eval eval-lcm faults clean help
+        bench-controller tune-pid train-hp train-ea eval eval-lcm faults clean help
 
 help:
 	@echo "targets: run-sim test lcmtypes spy replay LOG=... bench lint fit-power tune-pid"
@@ -53,10 +53,13 @@ replay: $(STAMP)
 	@test -n "$(LOG)" || (echo "make replay: give LOG=path/to/logfile" >&2; exit 2)
 	$(RUN) $(PY) -m auvstack.replay "$(LOG)" $(ARGS)
 
-bench: bench-sim bench-power
+bench: bench-sim bench-power bench-controller
 
 bench-sim: $(STAMP)
 	$(RUN) $(PY) bench/bench_sim.py
+
+bench-controller: $(STAMP)
+	$(RUN) $(PY) bench/bench_controller.py pid $(BENCH_POLICIES)
 
 bench-power: $(STAMP)
 	$(RUN) $(PY) bench/bench_power.py

@@ -45,6 +45,7 @@ class DeadReckoning:
         self._v_prev_ned: np.ndarray | None = None
         self._a_prev: np.ndarray | None = None
         self.v_dvl = np.zeros((n, 3))
+        self._depth_fix: np.ndarray | None = None
 
     def on_imu(self, quaternion, omega, specific_force) -> None:
         self.quaternion = np.atleast_2d(np.asarray(quaternion, dtype=float))
@@ -65,7 +66,12 @@ class DeadReckoning:
         self.v_dvl = np.where(lock[:, None], v, 0.0)
 
     def on_depth(self, depth) -> None:
-        self.position[:, 2] = depth
+        """A depth sample of the coming control instant: replaces z after the prediction
+        to that instant (applying it before would add one step's displacement to it)."""
+        self._depth_fix = np.broadcast_to(np.asarray(depth, dtype=float),
+                                          (self.position.shape[0],)).copy()
+        if self.last_time_us is None:
+            self.position[:, 2] = self._depth_fix
 
     def _v_dot(self) -> np.ndarray:
         if self.specific_force is None:
@@ -79,6 +85,7 @@ class DeadReckoning:
         for this instant; elsewhere propagate the velocity with the IMU (trapezoidal)."""
         if self.last_time_us is None:
             self.last_time_us = time_us
+            self._take_depth()
             return
         dt = (time_us - self.last_time_us) * 1e-6
         self.last_time_us = time_us
@@ -97,6 +104,12 @@ class DeadReckoning:
         v_ned = np.einsum("nij,nj->ni", R, self.v_body)
         self.position = self.position + 0.5 * (v_prev + v_ned) * dt
         self._v_prev_ned = v_ned
+        self._take_depth()
+
+    def _take_depth(self) -> None:
+        if self._depth_fix is not None:
+            self.position[:, 2] = self._depth_fix
+            self._depth_fix = None
 
     @property
     def nu(self) -> np.ndarray:

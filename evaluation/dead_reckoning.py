@@ -36,6 +36,7 @@ def rollout_dead_reckoning(controller, starts, vehicle: Vehicle, steps: int = 80
     pos = np.empty((steps + 1, n, 3))
     quat = np.empty((steps + 1, n, 4))
     pwm_log = np.empty((steps, n, vehicle.num_thrusters))
+    nav_log = np.empty((steps, n, 3))
     pos[0], quat[0] = state.position, state.quaternion
     for k in range(steps):
         fresh = np.zeros(n, dtype=bool)
@@ -50,10 +51,12 @@ def rollout_dead_reckoning(controller, starts, vehicle: Vehicle, steps: int = 80
         if sensors.due(k, cfg.depth["rate_hz"]):
             nav.on_depth(sensors.depth(state.position, vehicle, rng, noise).depth)
         nav.predict(int(round(k * CONTROL_PERIOD_S * 1e6)), fresh)
+        nav_log[k] = nav.position
         pwm = controller.act(nav.position, nav.quaternion, nav.nu, goal, task.GOAL_QUATERNION)
         pwm = np.clip(np.round(pwm), 1100, 1900)
         pwm_log[k] = pwm
         state = core.step(state, pwm, params)
         pos[k + 1], quat[k + 1] = state.position, state.quaternion
     e_p, e_th = task.pose_error(pos, quat, goal, task.GOAL_QUATERNION)
-    return Trajectories(position=pos, quaternion=quat, pos_err=e_p, att_err=e_th, pwm=pwm_log)
+    return Trajectories(position=pos, quaternion=quat, pos_err=e_p, att_err=e_th, pwm=pwm_log,
+                        nav_position=nav_log)

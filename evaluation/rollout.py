@@ -42,6 +42,7 @@ class Trajectories:
     pos_err: np.ndarray  # (K+1, N, 3) NED, p - p_d
     att_err: np.ndarray  # (K+1, N, 3)
     pwm: np.ndarray  # (K, N, 8)
+    nav_position: np.ndarray | None = None  # (K, N, 3) the navigation estimate used at t_k
 
 
 def rollout(controller, starts: np.ndarray, vehicle: Vehicle | None = None,

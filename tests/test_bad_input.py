@@ -2,16 +2,16 @@
 
 from __future__ import annotations
 
+import auvlcm
+import navlcm
 import numpy as np
 import pytest
+import senlcm
 import yaml
 from conftest import ROOT, run_cli
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-import auvlcm
-import navlcm
-import senlcm
 from auvstack import messages
 from auvstack.errors import ConfigError
 from auvstack.vehicle import load_vehicle

@@ -1,0 +1,64 @@
+"""make bench-controller: sensors-in -> PWM-out latency of controller_node, p50 / p99.
+
+The benchmark plays sim_node in lockstep: SIM_STATE then SIM_TICK; it times until the
+THRUSTER_PWM stamped with that tick comes back (LCM transport included), and reads the
+node's own in-process figure (loop_latency_us in CONTROLLER_STATUS).
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+
+import auvlcm
+import lcm
+import numpy as np
+from _util import private_url, start, stop
+
+from auvstack import messages
+from auvstack.lcmio import subscribe
+from auvstack.rotations import euler_to_quat
+
+
+def run(controller: str, steps: int = 2000):
+    url = private_url()
+    node = start("-m", "controller_node", "--controller", controller, "--clock", "sim",
+                 "--lcm-url", url)
+    lc = lcm.LCM(url)
+    replies, inner = {}, []
+    subscribe(lc, "MOLA.THRUSTER_PWM", lambda c, d: replies.setdefault(
+        auvlcm.thruster_pwm_t.decode(d).header.timestamp, time.perf_counter()))
+    subscribe(lc, "MOLA.CONTROLLER_STATUS", lambda c, d: inner.append(
+        auvlcm.controller_status_t.decode(d).loop_latency_us))
+    time.sleep(2.0)
+    lat = []
+    q = euler_to_quat(0.3, -0.2, 0.5)
+    try:
+        for k in range(steps):
+            stamp = (k + 1) * 50_000
+            st = messages.odometry_msg([-2.0 + 0.001 * k, 1.0, 5.0], q, [0.1, 0, 0, 0, 0, 0.05])
+            st.header.timestamp = stamp
+            lc.publish("MOLA.SIM_STATE", st.encode())
+            tick = auvlcm.sim_tick_t()
+            tick.header.timestamp = stamp
+            tick.step = k
+            t0 = time.perf_counter()
+            lc.publish("MOLA.SIM_TICK", tick.encode())
+            end = t0 + 1.0
+            while stamp not in replies and time.perf_counter() < end:
+                lc.handle_timeout(5)
+            if stamp in replies:
+                lat.append((replies[stamp] - t0) * 1e6)
+    finally:
+        stop(node)
+    lat = np.array(lat[100:])
+    inner_arr = np.array(inner[100:])
+    print(f"{controller:7s}: tick -> PWM over LCM p50 {np.percentile(lat, 50):6.0f} µs, "
+          f"p99 {np.percentile(lat, 99):6.0f} µs; in-node step p50 "
+          f"{np.percentile(inner_arr, 50):5.0f} µs, p99 {np.percentile(inner_arr, 99):5.0f} µs "
+          f"({len(lat)} steps)")
+
+
+if __name__ == "__main__":
+    for c in (sys.argv[1:] or ["pid"]):
+        run(c)
