@@ -55,6 +55,7 @@ class ControllerNode:
         self.dr = DeadReckoning(vehicle.sensors.dvl["position"], vehicle.g,
                                 np.asarray(initial_fix, dtype=float)[None])
         self.dvl_fresh = False
+        self.awaiting_first_tick = False
         controller.reset(1)
         subs = lcmio.SafeSubscriber(lc, self.rejects)
         if nav == "ground-truth":
@@ -125,10 +126,16 @@ class ControllerNode:
         self.dr.fix(p[None], nu[None], q[None])
         self.truth = None
         self.stamps.clear()
+        # A tick of the old run may still be on its way: wait for step 0 of the new one.
+        self.awaiting_first_tick = True
         return None
 
     def _on_tick(self, msg):
+        if self.awaiting_first_tick and msg.step != 0:
+            return None
+        self.awaiting_first_tick = False
         self.control_step(msg.header.timestamp, time.perf_counter())
+        return None
 
     # --- the control step ---------------------------------------------------------------
     def _navigation(self, now_us: int):

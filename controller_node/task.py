@@ -31,7 +31,7 @@ from auvstack.rotations import attitude_error, euler_to_quat
 
 OBS_DIM = 20
 ACT_DIM = 8
-POSITION_SCALE = 10.0  # m: the 729-grid's largest error (5, 5, 2) m stays inside ±1
+POSITION_SCALE = 5.0  # m: the 729-grid's largest error (5, 5, 2) m stays inside ±1
 LINEAR_SPEED_SCALE = 2.0  # m/s
 ANGULAR_RATE_SCALE = np.pi  # rad/s
 PWM_CENTER = 1500.0

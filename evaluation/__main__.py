@@ -109,7 +109,7 @@ def figures(results, out: Path):
         p = traj.position[:, i]
         th = np.linalg.norm(traj.att_err[:, i], axis=-1)
         for ax, series, lab in zip(axes, [p[:, 0], p[:, 1], p[:, 2], th],
-                                   ["x (m)", "y (m)", "z (m)", "θ (rad)"]):
+                                   ["x (m)", "y (m)", "z (m)", "θ (rad)"], strict=False):
             ax.plot(t, series, label=name)
             ax.set_ylabel(lab)
             ax.grid(alpha=0.3)

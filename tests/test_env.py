@@ -45,7 +45,7 @@ def test_paper_start_distribution_is_between_the_boxes():
 def test_episodes_truncate_at_800_steps_with_terminal_observation():
     env = AUVVecEnv(2, EnvConfig(episode_steps=5), seed=0)
     env.reset()
-    for k in range(5):
+    for _k in range(5):
         obs, r, done, info = env.step(np.zeros((2, 8), np.float32))
     assert done.all() and info[0]["TimeLimit.truncated"] and "terminal_observation" in info[0]
 

@@ -27,7 +27,8 @@ def sleepers_file(tmp_path, respawn_b=False):
     return write_launch(tmp_path, f"""
 processes:
   - {{name: a, command: {cmd}, lcm_args: false, start_delay: 0.1}}
-  - {{name: b, command: {cmd}, lcm_args: false, start_delay: 0.1, respawn: {str(respawn_b).lower()}}}
+  - {{name: b, command: {cmd}, lcm_args: false, start_delay: 0.1,
+     respawn: {str(respawn_b).lower()}}}
   - {{name: c, command: {cmd}, lcm_args: false, start_delay: 0.1}}
 """)
 

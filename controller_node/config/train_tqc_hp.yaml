@@ -6,12 +6,12 @@ n_envs: 16
 total_env_steps: 480000
 gradient_steps: 4          # per batched env step of 16 envs: update-to-data ratio 0.25
 batch_size: 256
-learning_rate: 0.001
+learning_rate: 0.0005
 buffer_size: 1000000
-learning_starts: 10000
-gamma: 0.99
-tau: 0.01
-net_arch: [128, 128]
+learning_starts: 5000
+gamma: 0.98
+tau: 0.005
+net_arch: [256, 256]
 torch_threads: 1
 checkpoint_every: 50000
 log_every: 10000

@@ -1,0 +1,256 @@
+"""Faults over real LCM processes (``make faults``): each test prints its figure."""
+
+from __future__ import annotations
+
+import os
+import random
+import signal
+import time
+
+import auvlcm
+import lcm
+import navlcm
+import numpy as np
+import senlcm
+from conftest import ROOT, Bus, run_lockstep_episode, sim_reset_msg, start_lockstep_stack
+
+from auvstack import messages
+from evaluation.rollout import FIG3_START
+
+
+def decodable(bus, channel, lcm_type):
+    out = []
+    for d in bus.received.get(channel, []):
+        try:
+            out.append(lcm_type.decode(d))
+        except ValueError:
+            pass  # garbage the test itself published
+    return out
+
+
+def applied(bus):
+    return [(t, auvlcm.thruster_pwm_t.decode(d)) for t, d in bus.timed.get(
+        "MOLA.THRUSTER_APPLIED", [])]
+
+
+class TimedBus(Bus):
+    """Bus that also keeps the arrival time of every message."""
+
+    def __init__(self, url):
+        super().__init__(url)
+        self.timed: dict[str, list] = {}
+
+    def _on(self, channel, data):
+        super()._on(channel, data)
+        self.timed.setdefault(channel, []).append((time.monotonic(), data))
+
+
+def test_controller_killed_sim_stops_thrusters_within_watchdog(procs, lcm_url):
+    procs.python("-m", "sim_node", "--noise", "off", "--lcm-url", lcm_url)
+    ctrl = procs.python("-m", "controller_node", "--lcm-url", lcm_url)
+    bus = TimedBus(lcm_url)
+    bus.wait_for(lambda: bus.received.get("MOLA.THRUSTER_PWM"), 30, "controller up")
+    bus.publish("MOLA.SIM_RESET", sim_reset_msg(FIG3_START))
+    bus.spin(2.0)
+    assert any(any(v != 1500 for v in m.pwm_us) for _, m in applied(bus)[-10:])
+    t_kill = time.monotonic()
+    os.killpg(ctrl.pid, signal.SIGKILL)
+    bus.spin(1.5)
+    stopped = [t for t, m in applied(bus) if t > t_kill and all(v == 1500 for v in m.pwm_us)]
+    assert stopped, "thrusters never stopped"
+    delay = stopped[0] - t_kill
+    print(f"\nwatchdog: controller SIGKILL -> all thrusters 1500 µs after {delay:.3f} s "
+          f"(watchdog 0.5 s + one 50 ms step = 0.55 s)")
+    assert delay <= 0.6
+
+
+def test_sensors_lost_controller_stops_then_resumes(procs, lcm_url):
+    sim = procs.python("-m", "sim_node", "--noise", "off", "--lcm-url", lcm_url)
+    procs.python("-m", "controller_node", "--lcm-url", lcm_url, "--nav", "dead-reckoning")
+    bus = TimedBus(lcm_url)
+
+    def status():
+        s = bus.decoded("MOLA.CONTROLLER_STATUS", auvlcm.controller_status_t)
+        return s[-1].state if s else None
+
+    bus.wait_for(lambda: status() == "OK", 30, "controller OK")
+    bus.publish("MOLA.SIM_RESET", sim_reset_msg((-2.0, 1.0, 5.0, 0.0, 0.0, 0.5)))
+    bus.spin(1.0)
+    t_kill = time.monotonic()
+    os.killpg(sim.pid, signal.SIGKILL)
+    bus.spin(1.5)
+    stops = [t for t, d in bus.timed["MOLA.THRUSTER_PWM"] if t > t_kill and all(
+        v == 1500 for v in auvlcm.thruster_pwm_t.decode(d).pwm_us)]
+    assert stops and status() != "OK"
+    print(f"\nstale sensors: sim killed -> controller at 1500 µs after {stops[0] - t_kill:.3f} s, "
+          f"state '{status()}'")
+    assert stops[0] - t_kill <= 0.5 * 2.5 + 0.1  # the IMU timeout, DVL/depth are longer
+    procs.python("-m", "sim_node", "--noise", "off", "--lcm-url", lcm_url)
+    bus.wait_for(lambda: status() == "OK", 30, "controller resumes by itself")
+
+
+def garbage(rng: random.Random, valid: list[bytes]) -> bytes:
+    kind = rng.randrange(5)
+    if kind == 0:
+        return bytes(rng.getrandbits(8) for _ in range(rng.randrange(1, 300)))
+    if kind == 1:
+        v = rng.choice(valid)
+        return v[:rng.randrange(1, len(v))]
+    if kind == 2:
+        v = bytearray(rng.choice(valid))
+        v[rng.randrange(8)] ^= 0xFF  # wrong fingerprint
+        return bytes(v)
+    if kind == 3:
+        return bytes(rng.getrandbits(8) for _ in range(60_000))
+    return rng.choice(valid)  # a valid message of another type: the wrong channel
+
+
+def test_garbage_on_every_channel_changes_nothing(procs, lcm_url):
+    """10,000 malformed messages during a lockstep mission: all survive, the same metrics."""
+    start_lockstep_stack(procs, lcm_url, "pid", noise="off")
+    bus = Bus(lcm_url)
+    steps = 1500
+    clean = run_lockstep_episode(bus, FIG3_START, steps)
+    valid = {"imu": senlcm.imu_t().encode(), "odo": navlcm.odometry_light_t().encode(),
+             "tick": auvlcm.sim_tick_t().encode(), "power": auvlcm.power_t().encode()}
+    own_type = {"MOLA.IMU": "imu", "MOLA.SIM_STATE": "odo", "MOLA.SIM_TICK": "tick"}
+    channels = ["MOLA.THRUSTER_PWM", "MOLA.SIM_RESET", "MOLA.SIM_STATE", "MOLA.SIM_TICK",
+                "MOLA.GOAL", "MOLA.IMU", "MOLA.DVL", "MOLA.DEPTH"]
+    rng = random.Random(0)
+    blaster = lcm.LCM(lcm_url)
+    bus.wait_for(lambda: True, 0.1, "")
+    bus.publish("MOLA.SIM_RESET", sim_reset_msg(FIG3_START))
+    bus.clear()
+    sent = 0
+    to_controller = 0
+    controller_channels = {"MOLA.SIM_STATE", "MOLA.SIM_TICK", "MOLA.GOAL", "MOLA.SIM_RESET"}
+    while sent < 10_000:
+        for _ in range(20):
+            ch = rng.choice(channels)
+            to_controller += ch in controller_channels
+            # A valid type on the wrong channel: never the channel's own type.
+            data = garbage(rng, [v for k, v in valid.items() if own_type.get(ch) != k])
+            blaster.publish(ch, data)
+            sent += 1
+        bus.spin(0.005)  # paced: UDP itself must not drop what we want counted
+    end_us = steps * 50_000
+    bus.wait_for(lambda: any(t.header.timestamp >= end_us for t in decodable(
+        bus, "MOLA.SIM_TICK", auvlcm.sim_tick_t)[-3:]), 60, "the mission to finish")
+    by = {}
+    for s in decodable(bus, "MOLA.SIM_STATE", navlcm.odometry_light_t):
+        by.setdefault(s.header.timestamp, s)
+    dirty = [by[k * 50_000] for k in range(steps + 1)]
+    for a, b in zip(clean, dirty, strict=False):
+        assert a.pose.encode() == b.pose.encode() and a.twist.encode() == b.twist.encode(), \
+            "trajectory changed"
+    status = decodable(bus, "MOLA.CONTROLLER_STATUS", auvlcm.controller_status_t)
+    rejected = status[-1].rejected_messages
+    print(f"\ngarbage: {sent} malformed messages on {len(channels)} channels; controller "
+          f"counted {rejected} rejected of the {to_controller} sent to its channels; "
+          f"trajectory identical to the clean run")
+    assert rejected >= 0.9 * to_controller
+    for p in procs.procs:
+        assert p.poll() is None, f"{p.args} died"
+
+
+def test_bad_values_are_rejected_and_nothing_non_finite_is_published(procs, lcm_url):
+    start_lockstep_stack(procs, lcm_url, "pid", noise="off")
+    bus = Bus(lcm_url)
+    run_lockstep_episode(bus, (1.0, 1.0, 5.0, 0.1, 0.0, 0.2), 40)
+    imu = senlcm.imu_t()
+    imu.orientation = [0.0, 0.0, 0.0, float("nan")]
+    goal = auvlcm.goal_t()
+    messages.fill_pose(goal.pose, [float("nan"), 0, 4], [0, 0, 0, 1])
+    state = messages.odometry_msg([0, 0, 4], [0, 0, 0, 2.0], [0] * 6)  # non-unit quaternion
+    state.header.timestamp = 10**12
+    pwm = auvlcm.thruster_pwm_t()
+    pwm.num_thrusters, pwm.pwm_us = 6, [1600] * 6
+    for msg, ch in [(imu, "MOLA.IMU"), (goal, "MOLA.GOAL"), (state, "MOLA.SIM_STATE"),
+                    (pwm, "MOLA.THRUSTER_PWM")]:
+        bus.publish(ch, msg)
+    bus.spin(1.0)
+    for ch, t in [("MOLA.THRUSTER_PWM", auvlcm.thruster_pwm_t),
+                  ("MOLA.THRUSTER_APPLIED", auvlcm.thruster_pwm_t)]:
+        for m in bus.decoded(ch, t):
+            assert all(1100 <= v <= 1900 for v in m.pwm_us)
+    for m in bus.decoded("MOLA.POWER", auvlcm.power_t):
+        assert np.all(np.isfinite(m.thruster_w)) and np.isfinite(m.energy_j)
+    st = bus.decoded("MOLA.CONTROLLER_STATUS", auvlcm.controller_status_t)
+    assert st[-1].rejected_messages >= 2 and np.isfinite(st[-1].position_error_m)
+
+
+def test_lossy_relay_never_deadlocks_and_the_mission_settles(procs, lcm_url):
+    """20 % of THRUSTER_PWM, SIM_TICK and sensor messages dropped between sim and controller."""
+    url_b = lcm_url.replace("239.255.", "239.254.")
+    procs.python("-m", "sim_node", "--lockstep", "--noise", "off", "--lcm-url", lcm_url,
+                 "--tick-timeout", "0.02")
+    procs.python("-m", "controller_node", "--controller", "pid", "--clock", "sim",
+                 "--lcm-url", url_b)
+    procs.python("-c", RELAY, lcm_url, url_b)
+    bus = Bus(lcm_url)
+    bus.wait_for(lambda: bus.received.get("MOLA.THRUSTER_PWM"), 30, "relayed PWM")
+    t0 = time.monotonic()
+    states = run_lockstep_episode(bus, FIG3_START, 800, timeout=240)
+    p = states[-1].pose.position
+    err = float(np.linalg.norm([p.x, p.y, p.z - 4.0]))
+    print(f"\nlossy relay (20 % dropped each way): 800 steps in {time.monotonic() - t0:.1f} s, "
+          f"final position error {err:.3f} m (lossless: same trajectory, see "
+          f"test_lcm_integration)")
+    assert err < 0.3
+
+
+RELAY = """
+import random, sys, lcm
+a, b = lcm.LCM(sys.argv[1]), lcm.LCM(sys.argv[2])
+rng = random.Random(1)
+LOSSY = {"MOLA.THRUSTER_PWM", "MOLA.SIM_TICK", "MOLA.IMU", "MOLA.DVL", "MOLA.DEPTH",
+         "MOLA.SIM_STATE"}
+def fwd(dst):
+    def on(ch, data):
+        if ch in LOSSY and rng.random() < 0.2:
+            return
+        dst.publish(ch, data)
+    return on
+for ch in ("MOLA.SIM_TICK", "MOLA.SIM_STATE", "MOLA.IMU", "MOLA.DVL", "MOLA.DEPTH",
+           "MOLA.SIM_RESET"):
+    a.subscribe(ch, fwd(b)).set_queue_capacity(100000)
+b.subscribe("MOLA.THRUSTER_PWM", fwd(a)).set_queue_capacity(100000)
+import select
+while True:
+    r, _, _ = select.select([a.fileno(), b.fileno()], [], [], 0.5)
+    for fd in r:
+        (a if fd == a.fileno() else b).handle()
+"""
+
+
+def test_logger_keeps_every_message_of_a_10_minute_lockstep_mission(procs, lcm_url, tmp_path):
+    log = tmp_path / "ten_minutes.lcmlog"
+    logger = procs.start(str(ROOT / ".venv" / "bin" / "lcm-logger") if (
+        ROOT / ".venv/bin/lcm-logger").exists() else "lcm-logger", "-q", "-f",
+        f"--lcm-url={lcm_url}", str(log))
+    start_lockstep_stack(procs, lcm_url, "pid", noise="on")
+    bus = Bus(lcm_url)
+    t0 = time.monotonic()
+    run_lockstep_episode(bus, FIG3_START, 12_000, timeout=600)
+    wall = time.monotonic() - t0
+    time.sleep(0.5)
+    logger.send_signal(signal.SIGINT)
+    logger.wait(10)
+    seqs: dict[str, list[int]] = {}
+    total = 0
+    for ev in lcm.EventLog(str(log), "r"):
+        total += 1
+        if ev.channel in ("LCM_SELF_TEST",):
+            continue
+        for t in (navlcm.odometry_light_t, auvlcm.sim_tick_t, auvlcm.thruster_pwm_t,
+                  auvlcm.power_t, auvlcm.controller_status_t, senlcm.imu_t, senlcm.dvl_t,
+                  senlcm.depth_t, auvlcm.sim_reset_t):
+            try:
+                seqs.setdefault(ev.channel, []).append(t.decode(ev.data).header.sequence)
+                break
+            except Exception:
+                continue
+    gaps = {ch: int(np.count_nonzero(np.diff(s) != 1)) for ch, s in seqs.items()}
+    print(f"\nlogging: 12,000 lockstep steps (10 min sim time) in {wall:.1f} s, {total} messages "
+          f"logged ({total / wall:.0f} msg/s); sequence gaps per channel: {gaps}")
+    assert all(g == 0 for g in gaps.values())
