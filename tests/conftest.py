@@ -74,57 +74,6 @@ def run_cli(*args: str, timeout: float = 60, **kw) -> subprocess.CompletedProces
                           cwd=kw.pop("cwd", ROOT), **kw)
 
 
-class Bus:
-    """The test's own LCM endpoint: publish, and collect (channel, bytes) per channel."""
-
-    def __init__(self, url: str):
-        import lcm
-
-        self.lc = lcm.LCM(url)
-        self.received: dict[str, list[bytes]] = {}
-        from auvstack.lcmio import subscribe
-
-        subscribe(self.lc, ".*", self._on)
-
-    def _on(self, channel, data):
-        self.received.setdefault(channel, []).append(data)
-
-    def publish(self, channel: str, msg) -> None:
-        self.lc.publish(channel, msg if isinstance(msg, bytes) else msg.encode())
-
-    def spin(self, seconds: float) -> None:
-        end = time.monotonic() + seconds
-        while time.monotonic() < end:
-            self.lc.handle_timeout(20)
-
-    def wait_for(self, predicate, timeout: float, what: str) -> None:
-        end = time.monotonic() + timeout
-        while time.monotonic() < end:
-            self.lc.handle_timeout(20)
-            if predicate():
-                return
-        raise AssertionError(f"timed out after {timeout} s waiting for {what}")
-
-    def clear(self) -> None:
-        self.received.clear()
-
-    def decoded(self, channel: str, lcm_type) -> list:
-        return [lcm_type.decode(d) for d in self.received.get(channel, [])]
-
-
-def sim_reset_msg(start, seed: int = 0):
-    """A SIM_RESET to start = (x, y, z, roll, pitch, yaw), at rest."""
-    import auvlcm
-
-    from auvstack import messages
-    from auvstack.rotations import euler_to_quat
-
-    m = auvlcm.sim_reset_t()
-    messages.fill_pose(m.pose, start[:3], euler_to_quat(*start[3:]))
-    m.seed = seed
-    return m
-
-
 def start_lockstep_stack(procs: Procs, url: str, controller: str = "pid", noise: str = "off",
                          extra_sim=(), extra_ctrl=(), with_power: bool = True):
     args = ("--lcm-url", url)
@@ -135,26 +84,6 @@ def start_lockstep_stack(procs: Procs, url: str, controller: str = "pid", noise:
     return sim, ctrl, power
 
 
-def run_lockstep_episode(bus: Bus, start, steps: int, seed: int = 0, timeout: float = 60.0):
-    """Reset to ``start`` once the stack answers ticks; return SIM_STATE msgs of steps 0..steps."""
-    import auvlcm
-    import navlcm
 
-    bus.wait_for(lambda: bus.received.get("MOLA.THRUSTER_PWM"), 30, "a first THRUSTER_PWM")
-    bus.publish("MOLA.SIM_RESET", sim_reset_msg(start, seed))
-    bus.clear()
-    end_us = steps * 50_000
 
-    def done():
-        ticks = bus.received.get("MOLA.SIM_TICK", [])
-        return ticks and auvlcm.sim_tick_t.decode(ticks[-1]).header.timestamp >= end_us
-
-    bus.wait_for(done, timeout, f"{steps} lockstep steps")
-    states = bus.decoded("MOLA.SIM_STATE", navlcm.odometry_light_t)
-    # From the reset on (the stack may have been ticking before it): step 0 .. steps.
-    first = max(i for i, s in enumerate(states) if s.header.timestamp == 0)
-    states = states[first:]
-    by_stamp = {}
-    for s in states:
-        by_stamp.setdefault(s.header.timestamp, s)
-    return [by_stamp[k * 50_000] for k in range(steps + 1)]
+from evaluation.lcm_bus import Bus, run_lockstep_episode, sim_reset_msg  # noqa: E402,F401

@@ -69,3 +69,15 @@ def test_same_seed_gives_a_bitwise_identical_state_stream(procs, lcm_url):
         sim.wait(5)
     for ch in streams[0]:
         assert streams[0][ch] == streams[1][ch], ch
+
+
+def test_eval_lcm_equals_in_process_on_a_small_subset(tmp_path):
+    """The evaluation protocol through sim_node, controller_node, power_monitor, lcm-logger."""
+    from evaluation import lcm_eval
+
+    rc = lcm_eval.main(["--controllers", "pid", "--episodes", "2", "--out", str(tmp_path)])
+    assert rc == 0
+    import json
+
+    rep = json.loads((tmp_path / "eval_lcm.json").read_text())
+    assert rep["pid"]["max_abs_difference"] <= 1e-6

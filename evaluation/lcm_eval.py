@@ -1,0 +1,130 @@
+"""``make eval-lcm``: the evaluation protocol through the real separate processes.
+
+sim_node (lockstep, noise off), controller_node (sim clock, ground truth),
+power_monitor and lcm-logger run as processes on a private LCM URL; this client
+publishes SIM_RESET for each start and reads SIM_STATE and POWER back. Metrics come
+from the same module as the in-process evaluation and must equal it to 1e-6.
+
+    python -m evaluation.lcm_eval [--controllers pid,tqc-hp,tqc-ea] [--all] [--episodes 27]
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import random
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+import auvlcm
+from auvstack import metrics
+from auvstack.cli import OneLineArgumentParser, run_main
+from auvstack.vehicle import load_vehicle
+from controller_node import task
+from controller_node.controllers import SHIPPED_POLICIES, load_controller
+from evaluation.lcm_bus import Bus, run_lockstep_episode
+from evaluation.rollout import evaluate, fig3_index, paper_grid, rollout
+
+ROOT = Path(__file__).resolve().parent.parent
+FIELDS = ("rmse_x", "rmse_y", "rmse_z", "rmse_theta", "settling_time_s", "mean_power_w")
+
+
+def subset(n: int) -> np.ndarray:
+    """n episodes spread over the grid (every 729/n-th), always with the Fig. 3 one."""
+    idx = set(np.linspace(0, 728, n).round().astype(int).tolist())
+    idx.add(fig3_index())
+    return np.array(sorted(idx))[: max(n, 1) + 1]
+
+
+def lcm_metrics(bus: Bus, start, steps: int = 800):
+    states = run_lockstep_episode(bus, start, steps)
+    p = np.array([[s.pose.position.x, s.pose.position.y, s.pose.position.z] for s in states])
+    q = np.array([[s.pose.orientation.x, s.pose.orientation.y, s.pose.orientation.z,
+                   s.pose.orientation.w] for s in states])
+    power = {}
+    for d in bus.received.get("MOLA.POWER", []):
+        m = auvlcm.power_t.decode(d)
+        power.setdefault(m.header.timestamp, m.total_w)
+    watts = np.array([power[k * 50_000] for k in range(steps)])
+    e_p, e_th = task.pose_error(p, q, np.array([0, 0, 4.0]), task.GOAL_QUATERNION)
+    return metrics.episode_metrics(e_p[:, None], e_th[:, None], watts[:, None])
+
+
+def run_controller(name: str, starts: np.ndarray, log_dir: Path) -> dict:
+    url = (f"udpm://239.255.{random.randint(1, 254)}.{random.randint(1, 254)}:"
+           f"{random.randint(20000, 60000)}?ttl=0&recv_buf_size=4194304")
+    env = dict(os.environ, PYTHONUNBUFFERED="1")
+    py = sys.executable
+    log = log_dir / f"eval_lcm_{name}.lcmlog"
+    cmds = [
+        [str(Path(py).parent / "lcm-logger"), "-q", "-f", f"--lcm-url={url}", str(log)],
+        [py, "-m", "sim_node", "--lockstep", "--noise", "off", "--lcm-url", url],
+        [py, "-m", "power_monitor", "--lcm-url", url],
+        [py, "-m", "controller_node", "--controller", name, "--clock", "sim", "--lcm-url", url],
+    ]
+    procs = [subprocess.Popen(c, cwd=ROOT, env=env, stdout=subprocess.DEVNULL,
+                              stderr=subprocess.PIPE, text=True) for c in cmds]
+    try:
+        bus = Bus(url)
+        rows = []
+        t0 = time.perf_counter()
+        for s in starts:
+            rows.append(lcm_metrics(bus, s))
+        wall = time.perf_counter() - t0
+    finally:
+        for p in reversed(procs):
+            p.terminate()
+        for p in procs:
+            p.wait(10)
+    return {"metrics": rows, "wall_s": wall, "log": str(log)}
+
+
+def main(argv=None) -> int:
+    p = OneLineArgumentParser(prog="evaluation.lcm_eval", description=__doc__)
+    p.add_argument("--controllers", default=None, help="default: pid and the shipped policies")
+    p.add_argument("--episodes", type=int, default=27)
+    p.add_argument("--all", action="store_true", help="all 729 episodes")
+    p.add_argument("--out", default=str(ROOT / "results"))
+    args = p.parse_args(argv)
+
+    def body():
+        names = (args.controllers.split(",") if args.controllers else
+                 ["pid"] + [k for k, v in SHIPPED_POLICIES.items() if v.exists()])
+        grid = paper_grid()
+        idx = np.arange(729) if args.all else subset(args.episodes)
+        starts = grid[idx]
+        out = Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        log_dir = ROOT / "logs"
+        log_dir.mkdir(exist_ok=True)
+        vehicle = load_vehicle("mola")
+        report, worst_all = {}, 0.0
+        for name in names:
+            res = run_controller(name, starts, log_dir)
+            inproc = evaluate(rollout(load_controller(name, vehicle), starts, vehicle))
+            worst = 0.0
+            for i, m in enumerate(res["metrics"]):
+                for f in FIELDS:
+                    a, b = float(getattr(m, f)[0]), float(getattr(inproc, f)[i])
+                    if np.isnan(a) and np.isnan(b):
+                        continue
+                    worst = max(worst, abs(a - b))
+            worst_all = max(worst_all, worst)
+            sps = len(starts) * 800 / res["wall_s"]
+            report[name] = {"episodes": int(len(starts)), "max_abs_difference": worst,
+                            "steps_per_second": round(sps, 1), "log": res["log"]}
+            print(f"{name}: {len(starts)} episodes over LCM, {sps:.0f} lockstep steps/s, "
+                  f"max |LCM - in-process| over {', '.join(FIELDS)} = {worst:.3g} "
+                  f"({'equal to 1e-6' if worst <= 1e-6 else 'DIFFERENT'}); log {res['log']}")
+        (out / "eval_lcm.json").write_text(json.dumps(report, indent=2))
+        return 0 if worst_all <= 1e-6 else 1
+
+    return run_main("evaluation.lcm_eval", body)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
