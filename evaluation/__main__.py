@@ -205,6 +205,19 @@ def main(argv=None) -> int:
                   "θ ≤ 0.15 rad from t_s to the end of the 40 s episode.\n\n")
         (out / "table2.md").write_text(header + table + f"\nWall time: {wall:.1f} s ({timing}).\n")
         write_csv(results, out / "episodes.csv")
+        table_power = PowerModel(vehicle.supply_voltage, mode="table")
+        lines = []
+        for n, (traj, m, _) in results.items():
+            e_table = np.sum(table_power.watts(traj.pwm).sum(axis=-1), axis=0) * 0.05
+            rel = (np.sum(m.energy_j) - np.sum(e_table)) / np.sum(e_table)
+            lines.append(f"| {n} | {np.sum(m.energy_j) / 729:.0f} J | "
+                         f"{np.sum(e_table) / 729:.0f} J | {100 * rel:+.2f} % |")
+        energy_md = ("| controller | mean energy, polynomial | mean energy, table "
+                     "(reference) | difference |\n|---|---|---|---|\n" + "\n".join(lines) + "\n")
+        (out / "energy_polynomial_vs_table.md").write_text(
+            "# Energy per episode: 4th-order polynomial vs exact table interpolation\n\n"
+            "Command: `make eval`. Same PWM traces (729 episodes each).\n\n" + energy_md)
+        print(energy_md)
         summary = {n: r[1].summary() for n, r in results.items()}
         summary["_wall_time_s"] = round(wall, 2)
         (out / "summary.json").write_text(json.dumps(summary, indent=2))
