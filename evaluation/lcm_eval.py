@@ -18,9 +18,9 @@ import sys
 import time
 from pathlib import Path
 
+import auvlcm
 import numpy as np
 
-import auvlcm
 from auvstack import metrics
 from auvstack.cli import OneLineArgumentParser, run_main
 from auvstack.vehicle import load_vehicle
