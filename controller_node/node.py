@@ -56,6 +56,8 @@ class ControllerNode:
                                 np.asarray(initial_fix, dtype=float)[None])
         self.dvl_fresh = False
         self.awaiting_first_tick = False
+        self.last_tick_stamp: int | None = None
+        self.last_pwm_bytes: bytes | None = None
         controller.reset(1)
         subs = lcmio.SafeSubscriber(lc, self.rejects)
         if nav == "ground-truth":
@@ -128,13 +130,21 @@ class ControllerNode:
         self.stamps.clear()
         # A tick of the old run may still be on its way: wait for step 0 of the new one.
         self.awaiting_first_tick = True
+        self.last_tick_stamp = None
         return None
 
     def _on_tick(self, msg):
         if self.awaiting_first_tick and msg.step != 0:
             return None
         self.awaiting_first_tick = False
-        self.control_step(msg.header.timestamp, time.perf_counter())
+        stamp = msg.header.timestamp
+        if stamp == self.last_tick_stamp and self.last_pwm_bytes is not None:
+            # sim_node re-publishes a tick when our PWM was lost: answer with the same
+            # command again; stepping the controller twice would change its state.
+            self.lc.publish(self.ch.THRUSTER_PWM, self.last_pwm_bytes)
+            return None
+        self.last_tick_stamp = stamp
+        self.control_step(stamp, time.perf_counter())
         return None
 
     # --- the control step ---------------------------------------------------------------
@@ -179,7 +189,7 @@ class ControllerNode:
             self._publish(self.ch.NAV, messages.odometry_msg(p, q, nu), stamp_us, "ned")
         pwm = np.clip(np.round(pwm), 1100, 1900)
         self.state = state
-        self._publish(self.ch.THRUSTER_PWM, messages.pwm_msg(pwm), stamp_us)
+        self.last_pwm_bytes = self._publish(self.ch.THRUSTER_PWM, messages.pwm_msg(pwm), stamp_us)
         self.latency_us = int((time.perf_counter() - t_start) * 1e6)
         st = auvlcm.controller_status_t()
         st.controller = self.controller_name
@@ -190,9 +200,11 @@ class ControllerNode:
         st.attitude_error_rad = messages.finite_or_zero(self.last_error[1])
         self._publish(self.ch.CONTROLLER_STATUS, st, stamp_us)
 
-    def _publish(self, channel, msg, stamp_us, frame=""):
+    def _publish(self, channel, msg, stamp_us, frame="") -> bytes:
         self.stamper.stamp(msg, channel, stamp_us, frame)
-        self.lc.publish(channel, msg.encode())
+        data = msg.encode()
+        self.lc.publish(channel, data)
+        return data
 
     def run(self) -> None:
         if self.clock == "sim":

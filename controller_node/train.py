@@ -184,12 +184,29 @@ def train(cfg: dict, out: Path, resume: bool = False) -> Path:
     return out
 
 
+def ship(run_dir: Path, models_dir: Path = ROOT / "models") -> Path:
+    """Copy a finished run's weights-only policy, metadata, config and curve into models/."""
+    import shutil
+
+    meta = json.loads((run_dir / "meta.json").read_text())
+    dest = models_dir / meta["name"].replace("-", "_")
+    dest.mkdir(parents=True, exist_ok=True)
+    for f in ("policy.safetensors", "meta.json", "progress.csv"):
+        shutil.copy2(run_dir / f, dest / f)
+    import yaml
+
+    (dest / "config.yaml").write_text(yaml.safe_dump(meta["config"], sort_keys=False))
+    return dest
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = OneLineArgumentParser(prog="controller_node.train", description=__doc__)
     parser.add_argument("--config", required=True)
     parser.add_argument("--resume", action="store_true")
     parser.add_argument("--total-steps", type=int, default=None)
     parser.add_argument("--out", default=None)
+    parser.add_argument("--no-ship", action="store_true",
+                        help="do not copy the result into models/ (the shipped policies)")
     args = parser.parse_args(argv)
 
     def body():
@@ -201,6 +218,8 @@ def main(argv: list[str] | None = None) -> int:
         out = Path(args.out) if args.out else ROOT / "runs" / cfg["name"]
         train(cfg, out, args.resume)
         print(f"trained {cfg['name']}: {out / 'policy.safetensors'}")
+        if not args.no_ship:
+            print(f"shipped to {ship(out)}")
 
     return run_main("controller_node.train", body)
 

@@ -149,6 +149,35 @@ def figures(results, out: Path):
     plt.close(fig)
 
 
+def training_curves(out: Path) -> None:
+    """Episode reward (moving mean over 100 episodes) of the shipped policies' training."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 4))
+    found = False
+    for name in ("tqc_hp", "tqc_ea"):
+        path = ROOT / "models" / name / "progress.csv"
+        if not path.exists():
+            continue
+        found = True
+        data = np.genfromtxt(path, delimiter=",", names=True)
+        ax.plot(data["env_steps"], data["ep_reward_mean100"], label=name.upper().replace("_", "-"))
+    if not found:
+        plt.close(fig)
+        return
+    ax.set_xlabel("environment steps")
+    ax.set_ylabel("episode reward, mean of last 100 (scaled ×0.1)")
+    ax.set_title("TQC training on 2 CPU cores (16 batched envs)")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(out / "training_curves.png", dpi=100)
+    plt.close(fig)
+
+
 def robustness(names, vehicle) -> str:
     """PID gains and policies unchanged; the same 729 grid under four perturbations."""
     from evaluation.dead_reckoning import rollout_dead_reckoning
@@ -226,6 +255,7 @@ def main(argv=None) -> int:
               f"({timing})")
         if not args.no_figures:
             figures(results, out)
+            training_curves(out)
         if args.robustness:
             rob = robustness(names, vehicle)
             (out / "robustness.md").write_text(
