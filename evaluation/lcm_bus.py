@@ -60,7 +60,11 @@ def sim_reset_msg(start, seed: int = 0):
 
 
 def run_lockstep_episode(bus: Bus, start, steps: int, seed: int = 0, timeout: float = 60.0):
-    """Reset to ``start`` once the stack answers ticks; return SIM_STATE msgs of steps 0..steps."""
+    """Reset to ``start`` once the stack answers ticks; return SIM_STATE msgs of steps 0..steps.
+
+    The simulator keeps stepping after an episode, so messages of the previous run are
+    still arriving after the reset: the new run begins at the last tick of step 0.
+    """
     import auvlcm
     import navlcm
 
@@ -69,16 +73,29 @@ def run_lockstep_episode(bus: Bus, start, steps: int, seed: int = 0, timeout: fl
     bus.clear()
     end_us = steps * 50_000
 
+    def ticks():
+        out = []
+        for d in bus.received.get("MOLA.SIM_TICK", []):
+            try:
+                out.append(auvlcm.sim_tick_t.decode(d))
+            except ValueError:
+                pass  # a test may publish garbage on this channel
+        return out
+
     def done():
-        ticks = bus.received.get("MOLA.SIM_TICK", [])
-        return ticks and auvlcm.sim_tick_t.decode(ticks[-1]).header.timestamp >= end_us
+        t = ticks()
+        starts = [i for i, m in enumerate(t) if m.step == 0]
+        return bool(starts) and any(m.header.timestamp >= end_us for m in t[starts[-1]:])
 
     bus.wait_for(done, timeout, f"{steps} lockstep steps")
-    states = bus.decoded("MOLA.SIM_STATE", navlcm.odometry_light_t)
-    # From the reset on (the stack may have been ticking before it): step 0 .. steps.
+    states = []
+    for d in bus.received.get("MOLA.SIM_STATE", []):
+        try:
+            states.append(navlcm.odometry_light_t.decode(d))
+        except ValueError:
+            pass
     first = max(i for i, s in enumerate(states) if s.header.timestamp == 0)
-    states = states[first:]
     by_stamp = {}
-    for s in states:
+    for s in states[first:]:
         by_stamp.setdefault(s.header.timestamp, s)
     return [by_stamp[k * 50_000] for k in range(steps + 1)]

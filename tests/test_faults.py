@@ -5,6 +5,7 @@ from __future__ import annotations
 import os
 import random
 import signal
+import subprocess
 import time
 
 import auvlcm
@@ -235,7 +236,11 @@ def test_logger_keeps_every_message_of_a_10_minute_lockstep_mission(procs, lcm_u
     wall = time.monotonic() - t0
     time.sleep(0.5)
     logger.send_signal(signal.SIGINT)
-    logger.wait(10)
+    try:
+        logger.wait(60)  # it writes what it still holds in memory first
+    except subprocess.TimeoutExpired:
+        logger.kill()
+        raise AssertionError("lcm-logger did not stop within 60 s of SIGINT") from None
     seqs: dict[str, list[int]] = {}
     total = 0
     for ev in lcm.EventLog(str(log), "r"):
