@@ -68,24 +68,37 @@ def run_lockstep_episode(bus: Bus, start, steps: int, seed: int = 0, timeout: fl
     import auvlcm
     import navlcm
 
-    bus.wait_for(lambda: bus.received.get("MOLA.THRUSTER_PWM"), 30, "a first THRUSTER_PWM")
+    def past_step_0():
+        # A reset that reaches sim_node while it waits at step 0 could meet the old run's
+        # PWM stamped 0 still in flight (same stamp as the new step 0): reset later.
+        for d in reversed(bus.received.get("MOLA.SIM_TICK", [])[-5:]):
+            try:
+                return auvlcm.sim_tick_t.decode(d).step >= 2
+            except ValueError:
+                continue
+        return False
+
+    bus.wait_for(past_step_0, 30, "the lockstep stack to run (a tick past step 1)")
     bus.publish("MOLA.SIM_RESET", sim_reset_msg(start, seed))
     bus.clear()
     end_us = steps * 50_000
 
-    def ticks():
-        out = []
-        for d in bus.received.get("MOLA.SIM_TICK", []):
-            try:
-                out.append(auvlcm.sim_tick_t.decode(d))
-            except ValueError:
-                pass  # a test may publish garbage on this channel
-        return out
+    progress = {"seen": 0, "started": False, "done": False}
 
     def done():
-        t = ticks()
-        starts = [i for i, m in enumerate(t) if m.step == 0]
-        return bool(starts) and any(m.header.timestamp >= end_us for m in t[starts[-1]:])
+        # Incremental: decode only the ticks that arrived since the last call.
+        received = bus.received.get("MOLA.SIM_TICK", [])
+        for d in received[progress["seen"]:]:
+            try:
+                m = auvlcm.sim_tick_t.decode(d)
+            except ValueError:
+                continue  # a test may publish garbage on this channel
+            if m.step == 0:
+                progress["started"], progress["done"] = True, False
+            elif progress["started"] and m.header.timestamp >= end_us:
+                progress["done"] = True
+        progress["seen"] = len(received)
+        return progress["done"]
 
     bus.wait_for(done, timeout, f"{steps} lockstep steps")
     states = []

@@ -46,9 +46,17 @@ def lcm_metrics(bus: Bus, start, steps: int = 800):
     q = np.array([[s.pose.orientation.x, s.pose.orientation.y, s.pose.orientation.z,
                    s.pose.orientation.w] for s in states])
     power = {}
-    for d in bus.received.get("MOLA.POWER", []):
-        m = auvlcm.power_t.decode(d)
-        power.setdefault(m.header.timestamp, m.total_w)
+
+    def have_power():
+        # POWER for the last command may arrive just after the sim's final tick.
+        for d in bus.received.get("MOLA.POWER", [])[len(power_seen):]:
+            m = auvlcm.power_t.decode(d)
+            power[m.header.timestamp] = m.total_w  # the newest: the old run's came first
+            power_seen.append(None)
+        return (steps - 1) * 50_000 in power
+
+    power_seen: list = []
+    bus.wait_for(have_power, 10.0, "POWER of the last command")
     watts = np.array([power[k * 50_000] for k in range(steps)])
     e_p, e_th = task.pose_error(p, q, np.array([0, 0, 4.0]), task.GOAL_QUATERNION)
     return metrics.episode_metrics(e_p[:, None], e_th[:, None], watts[:, None])
@@ -113,6 +121,8 @@ def main(argv=None) -> int:
                     if np.isnan(a) and np.isnan(b):
                         continue
                     worst = max(worst, abs(a - b))
+                    if abs(a - b) > 1e-6 and os.environ.get("EVAL_LCM_DEBUG"):
+                        print(f"  episode {idx[i]} {f}: LCM {a:.9g} in-process {b:.9g}")
             worst_all = max(worst_all, worst)
             sps = len(starts) * 800 / res["wall_s"]
             report[name] = {"episodes": int(len(starts)), "max_abs_difference": worst,
