@@ -15,10 +15,26 @@ LAUNCH_FILES = {"pid": "sim_pid.yaml", "tqc-hp": "sim_tqc_hp.yaml", "tqc-ea": "s
 
 
 def best_controller() -> str:
-    """The best shipped controller: TQC-HP when its policy is shipped, else the PID."""
+    """The best shipped controller on the committed 729-episode results
+    (``results/summary.json``): most settled episodes, then the lowest summed RMSE of
+    x, y, z and θ. The PID when there are no results."""
+    import json
+
     from controller_node.controllers import SHIPPED_POLICIES
 
-    return "tqc-hp" if SHIPPED_POLICIES["tqc-hp"].exists() else "pid"
+    path = ROOT / "results" / "summary.json"
+    if not path.exists():
+        return "pid"
+    summary = json.loads(path.read_text())
+    keys = {"PID": "pid", "TQC-HP": "tqc-hp", "TQC-EA": "tqc-ea"}
+    candidates = []
+    for label, name in keys.items():
+        s = summary.get(label)
+        if s is None or (name != "pid" and not SHIPPED_POLICIES[name].exists()):
+            continue
+        rmse = sum(s[k][0] for k in ("rmse_x", "rmse_y", "rmse_z", "rmse_theta"))
+        candidates.append((-s["settled"], rmse, name))
+    return min(candidates)[2] if candidates else "pid"
 
 
 def main(argv=None) -> int:
