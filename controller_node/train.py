@@ -184,6 +184,30 @@ def train(cfg: dict, out: Path, resume: bool = False) -> Path:
     return out
 
 
+def export_checkpoint(cfg: dict, run_dir: Path) -> None:
+    """Export a run's latest checkpoint as if training had stopped there (meta.json +
+    policy.safetensors), e.g. when the wall-time budget ends before total_env_steps."""
+    from sb3_contrib import TQC
+    from stable_baselines3 import SAC, TD3
+
+    cls = {"tqc": TQC, "sac": SAC, "td3": TD3}[cfg["algo"]]
+    model = cls.load(run_dir / "checkpoint.zip", device="cpu")
+    steps = int(json.loads((run_dir / "checkpoint.json").read_text())["env_steps"])
+    rows = list(csv.DictReader((run_dir / "progress.csv").open()))
+    wall = max(float(r["wall_s"]) for r in rows if int(r["env_steps"]) <= steps)
+    with (run_dir / "progress.csv").open() as f:
+        kept = [line for i, line in enumerate(f) if i == 0 or int(line.split(",")[0]) <= steps]
+    (run_dir / "progress.csv").write_text("".join(kept))
+    meta = {
+        "name": cfg["name"], "algo": cfg["algo"], "config": {**cfg, "total_env_steps": steps},
+        "seed": cfg["seed"], "env_steps": steps, "gradient_steps": int(model._n_updates),
+        "wall_time_s": round(wall, 1), "git_commit": git_commit(),
+        "stopped_at_checkpoint": True,
+    }
+    policy_export.export(model, run_dir / "policy.safetensors", meta)
+    (run_dir / "meta.json").write_text(json.dumps(meta, indent=2, sort_keys=True))
+
+
 def ship(run_dir: Path, models_dir: Path = ROOT / "models") -> Path:
     """Copy a finished run's weights-only policy, metadata, config and curve into models/."""
     import shutil
@@ -207,6 +231,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", default=None)
     parser.add_argument("--no-ship", action="store_true",
                         help="do not copy the result into models/ (the shipped policies)")
+    parser.add_argument("--ship-checkpoint", action="store_true",
+                        help="no training: export and ship the run's latest checkpoint")
     args = parser.parse_args(argv)
 
     def body():
@@ -216,6 +242,10 @@ def main(argv: list[str] | None = None) -> int:
                 raise ConfigError("--total-steps must be positive")
             cfg["total_env_steps"] = args.total_steps
         out = Path(args.out) if args.out else ROOT / "runs" / cfg["name"]
+        if args.ship_checkpoint:
+            export_checkpoint(cfg, out)
+            print(f"shipped checkpoint to {ship(out)}")
+            return 0
         train(cfg, out, args.resume)
         print(f"trained {cfg['name']}: {out / 'policy.safetensors'}")
         if not args.no_ship:
