@@ -105,3 +105,49 @@ def test_cli_bad_voltage_and_missing_log_exit_2(tmp_path):
     assert r.returncode == 2 and "17" in r.stderr and len(r.stderr.strip().splitlines()) == 1
     r = run_cli("-m", "power_monitor", "--log", str(tmp_path / "missing.lcmlog"))
     assert r.returncode == 2 and "missing.lcmlog" in r.stderr
+
+
+def test_offline_report_equals_replay_into_a_live_monitor(procs, lcm_url, tmp_path):
+    """Record PWM with lcm-logger, then: offline report == lcm-logplayer into a live node."""
+    import json
+    import subprocess
+    import sys
+    import time
+    from pathlib import Path
+
+    from conftest import Bus
+
+    bin_dir = Path(sys.executable).parent
+    log = tmp_path / "pwm.lcmlog"
+    logger = procs.start(str(bin_dir / "lcm-logger"), "-q", "-f", f"--lcm-url={lcm_url}",
+                         str(log))
+    time.sleep(0.5)
+    bus = Bus(lcm_url)
+    rng = np.random.default_rng(0)
+    for k in range(400):  # a mission-like trace: 20 s at 20 Hz, with a clamp and a bad count
+        vals = list(np.clip(1500 + rng.normal(0, 150, 8), 1000, 2000).astype(int))
+        m = _pwm(vals, k * 50_000, n=8 if k != 100 else 7)
+        if k == 100:
+            m.pwm_us = vals[:7]
+        bus.publish("MOLA.THRUSTER_PWM", m)
+        bus.spin(0.002)
+    time.sleep(0.5)
+    logger.send_signal(2)
+    logger.wait(10)
+    offline = json.loads(run_cli("-m", "power_monitor", "--log", str(log), "--json").stdout)
+    import lcm
+
+    recorded = sum(1 for e in lcm.EventLog(str(log), "r") if e.channel == "MOLA.THRUSTER_PWM")
+    assert recorded >= 390 and offline["rejected_messages"] == 1
+    assert offline["pwm_messages"] == recorded - 1 and offline["clamped_values"] > 0
+    live_url = lcm_url.replace("239.255.", "239.253.")
+    mon = procs.python("-m", "power_monitor", "--lcm-url", live_url)
+    listen = Bus(live_url)
+    time.sleep(1.5)
+    subprocess.run([str(bin_dir / "lcm-logplayer"), f"--lcm-url={live_url}", "-s", "4",
+                    str(log)], check=True, timeout=60)
+    listen.wait_for(lambda: len(listen.received.get("MOLA.POWER", [])) >= recorded - 1, 10,
+                    "POWER for every replayed PWM")
+    last = auvlcm.power_t.decode(listen.received["MOLA.POWER"][-1])
+    assert last.energy_j == pytest.approx(offline["total_energy_j"], rel=1e-6)
+    assert mon.poll() is None
