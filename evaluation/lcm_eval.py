@@ -13,6 +13,7 @@ from __future__ import annotations
 import json
 import os
 import random
+import signal
 import subprocess
 import sys
 import time
@@ -85,9 +86,13 @@ def run_controller(name: str, starts: np.ndarray, log_dir: Path) -> dict:
         wall = time.perf_counter() - t0
     finally:
         for p in reversed(procs):
-            p.terminate()
+            p.send_signal(signal.SIGINT)  # lcm-logger flushes and closes its file on SIGINT
         for p in procs:
-            p.wait(10)
+            try:
+                p.wait(10)
+            except subprocess.TimeoutExpired:
+                p.kill()
+                p.wait()
     return {"metrics": rows, "wall_s": wall, "log": str(log)}
 
 
