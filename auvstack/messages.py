@@ -62,6 +62,12 @@ def twist_from_msg(twist, what: str = "twist") -> np.ndarray:
                     twist.angular.y, twist.angular.z], what)
 
 
+def sim_reset_from_msg(msg) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+    """(position, quaternion, twist, seed) of a SIM_RESET, validated."""
+    p, q = pose_from_msg(msg.pose, "sim_reset.pose")
+    return p, q, twist_from_msg(msg.twist, "sim_reset.twist"), int(msg.seed)
+
+
 def odometry_msg(position, quaternion, nu) -> navlcm.odometry_light_t:
     msg = navlcm.odometry_light_t()
     fill_pose(msg.pose, position, quaternion)

@@ -120,8 +120,7 @@ class ControllerNode:
 
     def _on_reset(self, msg):
         try:
-            p, q = messages.pose_from_msg(msg.pose, "sim_reset.pose")
-            nu = messages.twist_from_msg(msg.twist, "sim_reset.twist")
+            p, q, nu, _seed = messages.sim_reset_from_msg(msg)
         except messages.BadMessage as err:
             return str(err)
         self.controller.reset(1)

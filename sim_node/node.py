@@ -58,11 +58,9 @@ class SimNode:
 
     def _on_reset(self, msg):
         try:
-            p, q = messages.pose_from_msg(msg.pose, "sim_reset.pose")
-            nu = messages.twist_from_msg(msg.twist, "sim_reset.twist")
+            self.pending_reset = messages.sim_reset_from_msg(msg)
         except messages.BadMessage as err:
             return str(err)
-        self.pending_reset = (p, q, nu, int(msg.seed))
         return None
 
     # --- publishing ----------------------------------------------------------------------

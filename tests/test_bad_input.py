@@ -98,8 +98,7 @@ DECODERS = [
     (navlcm.odometry_light_t, messages.odometry_from_msg),
     (auvlcm.thruster_pwm_t, lambda m: messages.pwm_from_msg(m, 8)),
     (auvlcm.goal_t, lambda m: messages.pose_from_msg(m.pose)),
-    (auvlcm.sim_reset_t, lambda m: (messages.pose_from_msg(m.pose),
-                                    messages.twist_from_msg(m.twist))),
+    (auvlcm.sim_reset_t, messages.sim_reset_from_msg),
 ]
 
 
