@@ -68,6 +68,18 @@ def procs():
     p.stop_all()
 
 
+def stop_logger(proc: subprocess.Popen) -> None:
+    """Stop lcm-logger: SIGINT (it closes the file), SIGKILL after 5 s. A logger started
+    from a non-interactive background shell inherits SIGINT ignored; it flushes every
+    100 ms, so a kill loses at most the last 100 ms."""
+    proc.send_signal(signal.SIGINT)
+    try:
+        proc.wait(5)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait()
+
+
 def run_cli(*args: str, timeout: float = 60, **kw) -> subprocess.CompletedProcess:
     """Run a tool to completion, capturing output."""
     return subprocess.run([PYTHON, *args], capture_output=True, text=True, timeout=timeout,

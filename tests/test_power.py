@@ -115,7 +115,7 @@ def test_offline_report_equals_replay_into_a_live_monitor(procs, lcm_url, tmp_pa
     import time
     from pathlib import Path
 
-    from conftest import Bus
+    from conftest import Bus, stop_logger
 
     bin_dir = Path(sys.executable).parent
     log = tmp_path / "pwm.lcmlog"
@@ -131,9 +131,8 @@ def test_offline_report_equals_replay_into_a_live_monitor(procs, lcm_url, tmp_pa
             m.pwm_us = vals[:7]
         bus.publish("MOLA.THRUSTER_PWM", m)
         bus.spin(0.002)
-    time.sleep(0.5)
-    logger.send_signal(2)
-    logger.wait(10)
+    time.sleep(1.0)  # more than the logger's 100 ms flush interval
+    stop_logger(logger)
     offline = json.loads(run_cli("-m", "power_monitor", "--log", str(log), "--json").stdout)
     import lcm
 
