@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import auvlcm
+import navlcm
 import numpy as np
+import senlcm
 from conftest import Bus, run_lockstep_episode, sim_reset_msg, start_lockstep_stack
 
 from auvstack.rotations import attitude_error
@@ -58,13 +60,26 @@ def test_same_seed_gives_a_bitwise_identical_state_stream(procs, lcm_url):
         from auvstack.lcmio import subscribe
 
         subscribe(bus.lc, "MOLA.SIM_TICK", on_tick)
-        bus.spin(0.3)
+        def past_step_1(b=bus):
+            ticks = b.received.get("MOLA.SIM_TICK", [])
+            return bool(ticks) and auvlcm.sim_tick_t.decode(ticks[-1]).step >= 2
+
+        bus.wait_for(past_step_1, 30, "sim_node ticking")  # up (numba cache may be cold)
         bus.publish("MOLA.SIM_RESET", sim_reset_msg(FIG3_START, seed=3))
         bus.clear()
         bus.wait_for(lambda b=bus: len(b.received.get("MOLA.SIM_STATE", [])) > 200, 30,
                      "200 steps")
-        streams.append({ch: bus.received[ch][:40] for ch in
-                        ("MOLA.SIM_STATE", "MOLA.IMU", "MOLA.DVL", "MOLA.DEPTH")})
+        stream = {}
+        for ch, lcm_type in (("MOLA.SIM_STATE", navlcm.odometry_light_t),
+                             ("MOLA.IMU", senlcm.imu_t), ("MOLA.DVL", senlcm.dvl_t),
+                             ("MOLA.DEPTH", senlcm.depth_t)):
+            data = bus.received[ch]
+            stamps = [lcm_type.decode(d).header.timestamp for d in data]
+            first = max(i for i, t in enumerate(stamps) if t == 0)  # the reset's step 0
+            # sequence numbers differ between runs only if a run published more before
+            # the reset: compare everything after the header's sequence field.
+            stream[ch] = [d[8 + 4:] for d in data[first:first + 8]]
+        streams.append(stream)
         sim.terminate()
         sim.wait(5)
     for ch in streams[0]:
