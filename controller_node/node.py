@@ -172,8 +172,8 @@ class ControllerNode:
         if nav is None:
             pwm = np.full(self.n, float(PWM_STOP))
             self.controller.reset(1)  # no integrator windup while stopped
-            self.dr.last_time_us = None if self.nav_mode == "dead-reckoning" and \
-                "NO_DATA" in state else self.dr.last_time_us
+            if state.startswith("NO_DATA"):
+                self.dr.last_time_us = None  # restart the integration when data arrives
         else:
             p, q, nu = nav
             pwm = self.controller.act(p[None], q[None], nu[None], self.goal_position,
