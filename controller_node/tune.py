@@ -73,7 +73,8 @@ def main(argv=None) -> int:
     args = p.parse_args(argv)
 
     def body():
-        from evaluation.rollout import PIDController, evaluate, paper_grid, rollout
+        from controller_node.controllers import PIDController
+        from evaluation.rollout import evaluate, paper_grid, rollout
 
         vehicle = load_vehicle("mola")
         base = load_gains(START_GAINS)

@@ -15,7 +15,6 @@ from auvstack import DEFAULT_GOAL_POSITION, metrics
 from auvstack.rotations import euler_to_quat
 from auvstack.vehicle import Vehicle, load_vehicle
 from controller_node import task
-from controller_node.controllers import PIDController, PolicyController  # noqa: F401
 from power_monitor.model import PowerModel
 from sim_node import core
 
