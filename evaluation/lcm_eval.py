@@ -75,8 +75,10 @@ def run_controller(name: str, starts: np.ndarray, log_dir: Path) -> dict:
         [py, "-m", "power_monitor", "--lcm-url", url],
         [py, "-m", "controller_node", "--controller", name, "--clock", "sim", "--lcm-url", url],
     ]
+    # Own process groups: the wheel's lcm-logger is a wrapper around the real binary,
+    # and a signal must reach both.
     procs = [subprocess.Popen(c, cwd=ROOT, env=env, stdout=subprocess.DEVNULL,
-                              stderr=subprocess.PIPE, text=True) for c in cmds]
+                              stderr=subprocess.DEVNULL, start_new_session=True) for c in cmds]
     try:
         bus = Bus(url)
         rows = []
@@ -86,12 +88,12 @@ def run_controller(name: str, starts: np.ndarray, log_dir: Path) -> dict:
         wall = time.perf_counter() - t0
     finally:
         for p in reversed(procs):
-            p.send_signal(signal.SIGINT)  # lcm-logger flushes and closes its file on SIGINT
+            os.killpg(p.pid, signal.SIGINT)  # lcm-logger flushes and closes its file
         for p in procs:
             try:
                 p.wait(10)
             except subprocess.TimeoutExpired:
-                p.kill()
+                os.killpg(p.pid, signal.SIGKILL)
                 p.wait()
     return {"metrics": rows, "wall_s": wall, "log": str(log)}
 

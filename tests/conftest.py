@@ -69,14 +69,14 @@ def procs():
 
 
 def stop_logger(proc: subprocess.Popen) -> None:
-    """Stop lcm-logger: SIGINT (it closes the file), SIGKILL after 5 s. A logger started
-    from a non-interactive background shell inherits SIGINT ignored; it flushes every
-    100 ms, so a kill loses at most the last 100 ms."""
-    proc.send_signal(signal.SIGINT)
+    """Stop lcm-logger (started by Procs, in its own process group): SIGINT to the group,
+    SIGKILL after 5 s. The lcm wheel's ``lcm-logger`` is a Python wrapper around the real
+    binary, so the signal must reach the whole group, not only the wrapper."""
+    os.killpg(proc.pid, signal.SIGINT)
     try:
         proc.wait(5)
     except subprocess.TimeoutExpired:
-        proc.kill()
+        os.killpg(proc.pid, signal.SIGKILL)
         proc.wait()
 
 
