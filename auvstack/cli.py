@@ -32,6 +32,20 @@ def add_lcm_arguments(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def parse_numbers(text: str, count: int, flag: str, meaning: str):
+    """``count`` finite comma-separated numbers from a command-line value, as a numpy
+    array; anything else is a one-line ConfigError naming the flag and what it wants."""
+    import numpy as np
+
+    try:
+        values = np.array([float(v) for v in text.split(",")])
+    except ValueError as err:
+        raise ConfigError(f"{flag} '{text}': expected {meaning}") from err
+    if values.shape != (count,) or not np.all(np.isfinite(values)):
+        raise ConfigError(f"{flag} '{text}': expected {count} finite numbers {meaning}")
+    return values
+
+
 def run_main(prog: str, body: Callable[[], int | None]) -> int:
     """Run a node's main body; a :class:`ConfigError` becomes one line and exit 2.
 

@@ -17,8 +17,7 @@ import navlcm
 import numpy as np
 
 from auvstack import DEFAULT_GOAL_POSITION, lcmio, messages, metrics
-from auvstack.cli import OneLineArgumentParser, add_lcm_arguments, run_main
-from auvstack.errors import ConfigError
+from auvstack.cli import OneLineArgumentParser, add_lcm_arguments, parse_numbers, run_main
 from auvstack.rotations import attitude_error, euler_to_quat
 
 PROG = "mission"
@@ -34,12 +33,7 @@ def main(argv=None) -> int:
     args = p.parse_args(argv)
 
     def body():
-        try:
-            start = [float(v) for v in args.start.split(",")]
-        except ValueError as err:
-            raise ConfigError(f"--start '{args.start}': expected 6 numbers") from err
-        if len(start) != 6 or not np.all(np.isfinite(start)):
-            raise ConfigError(f"--start '{args.start}': expected 6 finite numbers")
+        start = parse_numbers(args.start, 6, "--start", "x,y,z,roll,pitch,yaw")
         lc = lcmio.open_lcm(args.lcm_url, PROG)
         ch = lcmio.Channels(args.prefix)
         goal = np.array(DEFAULT_GOAL_POSITION)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import signal
 import sys
 
-from auvstack.cli import OneLineArgumentParser, add_lcm_arguments, run_main
+from auvstack.cli import OneLineArgumentParser, add_lcm_arguments, parse_numbers, run_main
 from auvstack.errors import ConfigError
 
 PROG = "controller_node"
@@ -26,7 +26,6 @@ def main(argv=None) -> int:
     args = p.parse_args(argv)
 
     def body():
-        import numpy as np
 
         from auvstack import lcmio
         from auvstack.vehicle import load_vehicle
@@ -35,12 +34,7 @@ def main(argv=None) -> int:
 
         if args.stale_timeout <= 0:
             raise ConfigError("--stale-timeout must be > 0")
-        try:
-            fix = np.array([float(v) for v in args.initial_fix.split(",")])
-        except ValueError as err:
-            raise ConfigError(f"--initial-fix '{args.initial_fix}': expected x,y,z") from err
-        if fix.shape != (3,) or not np.all(np.isfinite(fix)):
-            raise ConfigError(f"--initial-fix '{args.initial_fix}': expected 3 finite numbers")
+        fix = parse_numbers(args.initial_fix, 3, "--initial-fix", "x,y,z")
         vehicle = load_vehicle(args.vehicle)
         controller = load_controller(args.controller, vehicle)
         lc = lcmio.open_lcm(args.lcm_url, PROG)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import signal
 import sys
 
-from auvstack.cli import OneLineArgumentParser, add_lcm_arguments, run_main
+from auvstack.cli import OneLineArgumentParser, add_lcm_arguments, parse_numbers, run_main
 from auvstack.errors import ConfigError
 
 PROG = "sim_node"
@@ -13,18 +13,10 @@ PROG = "sim_node"
 
 def parse_pose(text: str):
     """'x,y,z,roll,pitch,yaw' (m, rad) -> (position, quaternion)."""
-    import numpy as np
-
     from auvstack.rotations import euler_to_quat
 
-    try:
-        vals = [float(v) for v in text.split(",")]
-    except ValueError as err:
-        raise ConfigError(f"--initial-pose '{text}': expected 6 numbers x,y,z,roll,pitch,yaw") \
-            from err
-    if len(vals) != 6 or not all(np.isfinite(vals)):
-        raise ConfigError(f"--initial-pose '{text}': expected 6 finite numbers")
-    return np.array(vals[:3]), euler_to_quat(*vals[3:])
+    vals = parse_numbers(text, 6, "--initial-pose", "x,y,z,roll,pitch,yaw")
+    return vals[:3], euler_to_quat(*vals[3:])
 
 
 def build_parser():
@@ -50,7 +42,6 @@ def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
 
     def body():
-        import numpy as np
 
         from auvstack import lcmio
         from auvstack.vehicle import load_vehicle
@@ -59,12 +50,7 @@ def main(argv=None) -> int:
 
         if args.watchdog <= 0 or args.tick_timeout <= 0 or args.substeps < 1:
             raise ConfigError("--watchdog and --tick-timeout must be > 0, --substeps >= 1")
-        try:
-            current = np.array([float(v) for v in args.current.split(",")])
-        except ValueError as err:
-            raise ConfigError(f"--current '{args.current}': expected N,E,D") from err
-        if current.shape != (3,) or not np.all(np.isfinite(current)):
-            raise ConfigError(f"--current '{args.current}': expected 3 finite numbers")
+        current = parse_numbers(args.current, 3, "--current", "N,E,D (m/s)")
         vehicle = load_vehicle(args.vehicle)
         pose = parse_pose(args.initial_pose)
         lc = lcmio.open_lcm(args.lcm_url, PROG)
