@@ -60,7 +60,8 @@ def rpy_axis(rpy_deg: np.ndarray) -> np.ndarray:
 
 
 def thrust_configuration_matrix(positions: np.ndarray, directions: np.ndarray) -> np.ndarray:
-    """T (6 × n): column i = [d_i; r_i × d_i], so τ = T f (Fossen 2021, eq. 11.x, 'T(α)')."""
+    """T (6 × n): column i = [d_i; r_i × d_i], so τ = T f
+    (Fossen 2021, ch. 11, the thrust configuration matrix)."""
     return np.vstack([directions.T, np.cross(positions, directions).T])
 
 

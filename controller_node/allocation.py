@@ -1,7 +1,8 @@
 """Thrust allocation: body wrench τ -> 8 thruster forces -> T200 PWM.
 
 Unconstrained: f = T⁺ τ, the minimum-norm solution of T f = τ (Fossen 2021,
-sec. 11.2.2, eq. 11.x), with T the 6 × 8 configuration matrix from the vehicle file.
+sec. 11.2, unconstrained least-squares allocation), with T the 6 × 8
+configuration matrix from the vehicle file.
 
 Saturation: each thruster can give between its reverse and forward bollard limits
 (asymmetric for the T200). When f exceeds them, f is scaled by the largest

@@ -16,7 +16,7 @@ ocean current (eq. 10.1; ν_c = [R(q)ᵀ v_c, 0])::
     M ν̇_r + C_RB(ν_r) ν_r + C_A(ν_r) ν_r + D(ν_r) ν_r + g(q) = τ   (eq. 10.5, 6.2)
     ν̇   = ν̇_r + [−ω × R(q)ᵀ v_c; 0]                    (d/dt of ν_c in the body frame)
     ḟ   = (f_ss(PWM) − f) / T_rotor                     (first-order rotor lag)
-    τ   = T · (s ⊙ f)                                   (eq. 11.x, T the configuration matrix)
+    τ   = T · (s ⊙ f)                                   (ch. 11: T, the configuration matrix)
 
 M = M_RB + M_A (eq. 3.44 with CG offset, 6.51); C_RB is the linear-velocity-independent
 skew-symmetric form (eq. 3.63, which Property 10.1 needs for the relative-velocity
@@ -366,7 +366,8 @@ def step(
 
 
 def kinetic_energy(state: SimState, params: Params) -> np.ndarray:
-    """½ νᵀ M ν per vehicle (Fossen 2021, eq. 3.? — conserved when D = 0 and τ = 0)."""
+    """½ νᵀ M ν per vehicle (kinetic energy, Fossen 2021 ch. 3 and 6): conserved when
+    D = 0, g = 0 and τ = 0."""
     M = np.linalg.inv(params.M_inv)
     nu = state.nu
     return 0.5 * np.einsum("ni,nij,nj->n", nu, M, nu)

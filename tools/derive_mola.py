@@ -36,7 +36,7 @@ iz = m_hull * (3 * R_HULL**2 + L_HULL**2) / 12
 iz += 4 * (m_tube * (3 * R_TUBE**2 + L_TUBE**2) / 12 + m_tube * Y_TUBE**2)
 iz += m_disc * (3 * R_DISC**2 + T_DISC**2) / 12 + m_disc * X_DISC**2
 
-# Added mass of the main hull: prolate spheroid a = L/2, b = R (Fossen 2021, eqs. 8.xx,
+# Added mass of the main hull: prolate spheroid a = L/2, b = R (Fossen 2021 sec. 6.4 and Imlay 1961,
 # Imlay 1961 / Lamb's k-factors), plus 2-D cross-flow added mass rho*pi*r^2 per metre of
 # each tube for sway and heave, and the tubes' sway/heave added mass at their lever
 # arms for roll.
@@ -59,7 +59,7 @@ n_rdot_hull = -(1 / 5) * ((b**2 - a**2) ** 2 * (alpha0 - beta0)) / (
 n_rdot = n_rdot_hull - 4 * ca_tube * L_TUBE**2 / 12
 m_qdot = n_rdot
 
-# Quadratic damping: -1/2 rho Cd A on projected areas (Fossen 2021, eq. 6.xx).
+# Quadratic damping: -1/2 rho Cd A on projected areas (Fossen 2021 sec. 6.5).
 CD_AXIAL, CD_CROSS = 0.9, 1.1
 a_x = math.pi * R_HULL**2 + 4 * math.pi * R_TUBE**2 + 0.01  # + frame end plates
 a_y = 2 * R_HULL * L_HULL + 2 * (2 * R_TUBE * L_TUBE)  # two tubes shadow the other two
