@@ -19,7 +19,8 @@ Every process gets one shared ``--lcm-url`` / ``--prefix``. Ctrl-C or SIGTERM st
 everything: SIGINT to each child's process group, SIGKILL after ``--grace`` seconds.
 A child that dies unexpectedly stops the rest and the launcher exits 1 naming it,
 unless its entry says ``respawn: true``. ``--log`` records every channel with the
-real ``lcm-logger`` into ``logs/`` (path in ``$MOLA_LOG_FILE`` for the children).
+real ``lcm-logger`` (at raised priority, see ``auvstack.recorder``) into ``logs/`` (path
+in ``$MOLA_LOG_FILE`` for the children).
 """
 
 from __future__ import annotations
@@ -37,6 +38,7 @@ from auvstack.cli import OneLineArgumentParser, add_lcm_arguments, run_main
 from auvstack.config import Checker, load_yaml
 from auvstack.errors import ConfigError
 from auvstack.lcmio import resolve_url, url_ttl
+from auvstack.recorder import recorder_command
 
 PROG = "launcher"
 ROOT = Path(__file__).resolve().parent.parent
@@ -154,9 +156,8 @@ class Launcher:
         self.children: list[Child] = []
         specs = list(launch.processes)
         if log_path:
-            logger = ProcessSpec(name="logger", command=[
-                "lcm-logger", "-q", "-f", f"--lcm-url={url}", str(log_path)], lcm_args=False,
-                start_delay=0.3)
+            logger = ProcessSpec(name="logger", command=recorder_command(url, log_path),
+                                 lcm_args=False, start_delay=0.6)
             specs.insert(0, logger)
         for spec in specs:
             self.children.append(Child(spec, resolve_command(spec, url, prefix), env, self.lock))

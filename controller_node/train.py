@@ -31,7 +31,8 @@ ROOT = Path(__file__).resolve().parent.parent
 _KEYS = {"name", "algo", "seed", "n_envs", "total_env_steps", "gradient_steps", "batch_size",
          "learning_rate", "buffer_size", "learning_starts", "gamma", "tau", "net_arch",
          "torch_threads", "checkpoint_every", "log_every", "env"}
-_OPTIONAL = {"top_quantiles_to_drop_per_net", "n_quantiles", "n_critics", "ent_coef"}
+_OPTIONAL = {"top_quantiles_to_drop_per_net", "n_quantiles", "n_critics", "ent_coef",
+             "action_noise_std"}
 _ENV_KEYS = {"reward", "reward_scale", "start_distribution", "domain_randomization"}
 
 
@@ -83,7 +84,14 @@ def make_model(cfg: dict, env, tensorboard_dir: str | None):
             "top_quantiles_to_drop_per_net", 2), ent_coef=cfg.get("ent_coef", "auto"), **common)
     if cfg["algo"] == "sac":
         return SAC("MlpPolicy", env, ent_coef=cfg.get("ent_coef", "auto"), **common)
-    return TD3("MlpPolicy", env, **common)
+    # TD3's policy is deterministic: it explores only through added Gaussian action noise
+    # (Fujimoto et al. 2018 use σ = 0.1 of the action range; SB3's default is none).
+    from stable_baselines3.common.noise import NormalActionNoise
+
+    n_act = env.action_space.shape[0]
+    sigma = float(cfg.get("action_noise_std", 0.1))
+    noise = NormalActionNoise(mean=np.zeros(n_act), sigma=sigma * np.ones(n_act))
+    return TD3("MlpPolicy", env, action_noise=noise, **common)
 
 
 def build_callback(cfg: dict, out: Path, total: int, start_steps: int):

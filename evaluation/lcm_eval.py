@@ -24,6 +24,7 @@ import numpy as np
 
 from auvstack import metrics
 from auvstack.cli import OneLineArgumentParser, run_main
+from auvstack.recorder import recorder_command
 from auvstack.vehicle import load_vehicle
 from controller_node import task
 from controller_node.controllers import SHIPPED_POLICIES, load_controller
@@ -70,13 +71,12 @@ def run_controller(name: str, starts: np.ndarray, log_dir: Path) -> dict:
     py = sys.executable
     log = log_dir / f"eval_lcm_{name}.lcmlog"
     cmds = [
-        [str(Path(py).parent / "lcm-logger"), "-q", "-f", f"--lcm-url={url}", str(log)],
+        recorder_command(url, log),
         [py, "-m", "sim_node", "--lockstep", "--noise", "off", "--lcm-url", url],
         [py, "-m", "power_monitor", "--lcm-url", url],
         [py, "-m", "controller_node", "--controller", name, "--clock", "sim", "--lcm-url", url],
     ]
-    # Own process groups: the wheel's lcm-logger is a wrapper around the real binary,
-    # and a signal must reach both.
+    # Own process groups, so that a signal reaches whatever each one started.
     procs = [subprocess.Popen(c, cwd=ROOT, env=env, stdout=subprocess.DEVNULL,
                               stderr=subprocess.DEVNULL, start_new_session=True) for c in cmds]
     try:

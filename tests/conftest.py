@@ -12,6 +12,8 @@ from pathlib import Path
 
 import pytest
 
+from auvstack.recorder import recorder_command, stop_recorder, wait_until_logging
+
 ROOT = Path(__file__).resolve().parent.parent
 PYTHON = sys.executable
 
@@ -42,6 +44,12 @@ class Procs:
     def python(self, *args: str, **kw):
         return self.start(PYTHON, *args, **kw)
 
+    def record(self, url: str, path) -> subprocess.Popen:
+        """The product's recorder: the real lcm-logger, at raised priority, subscribed."""
+        proc = self.start(*recorder_command(url, path))
+        wait_until_logging(proc)
+        return proc
+
     def stop_all(self):
         for p in self.procs:
             if p.poll() is None:
@@ -69,15 +77,8 @@ def procs():
 
 
 def stop_logger(proc: subprocess.Popen) -> None:
-    """Stop lcm-logger (started by Procs, in its own process group): SIGINT to the group,
-    SIGKILL after 5 s. The lcm wheel's ``lcm-logger`` is a Python wrapper around the real
-    binary, so the signal must reach the whole group, not only the wrapper."""
-    os.killpg(proc.pid, signal.SIGINT)
-    try:
-        proc.wait(5)
-    except subprocess.TimeoutExpired:
-        os.killpg(proc.pid, signal.SIGKILL)
-        proc.wait()
+    """Stop the recorder (lcm-logger) and let it close its file."""
+    stop_recorder(proc)
 
 
 def run_cli(*args: str, timeout: float = 60, **kw) -> subprocess.CompletedProcess:

@@ -13,7 +13,6 @@ import navlcm
 import numpy as np
 import senlcm
 from conftest import (
-    ROOT,
     Bus,
     run_lockstep_episode,
     sim_reset_msg,
@@ -22,6 +21,7 @@ from conftest import (
 )
 
 from auvstack import messages
+from auvstack.recorder import priority_of
 from evaluation.rollout import FIG3_START
 
 
@@ -232,11 +232,10 @@ while True:
 
 def test_logger_keeps_every_message_of_a_10_minute_lockstep_mission(procs, lcm_url, tmp_path):
     log = tmp_path / "ten_minutes.lcmlog"
-    logger = procs.start(str(ROOT / ".venv" / "bin" / "lcm-logger") if (
-        ROOT / ".venv/bin/lcm-logger").exists() else "lcm-logger", "-q", "-f",
-        f"--lcm-url={lcm_url}", str(log))
+    logger = procs.record(lcm_url, log)
     start_lockstep_stack(procs, lcm_url, "pid", noise="on")
     bus = Bus(lcm_url)
+    priority = priority_of(logger.pid)
     t0 = time.monotonic()
     run_lockstep_episode(bus, FIG3_START, 12_000, timeout=600)
     wall = time.monotonic() - t0
@@ -258,9 +257,10 @@ def test_logger_keeps_every_message_of_a_10_minute_lockstep_mission(procs, lcm_u
                 continue
     gaps = {ch: int(np.count_nonzero(np.diff(s) != 1)) for ch, s in seqs.items()}
     print(f"\nlogging: 12,000 lockstep steps (10 min sim time) in {wall:.1f} s, {total} messages "
-          f"logged ({total / wall:.0f} msg/s); sequence gaps per channel: {gaps}")
-    # Measured: lcm-logger 1.5.3 misses a few messages per channel in bursts at this rate
-    # (our own subscribers with deep queues miss none: see test_lcm_integration). The
-    # zero-gap goal is not met; this bounds the loss (in bursts that hit every channel at
-    # once) at 0.1 % of all messages and prints it.
-    assert sum(gaps.values()) <= 0.001 * total, gaps
+          f"logged ({total / wall:.0f} msg/s) by lcm-logger at {priority} priority; "
+          f"sequence gaps per channel: {gaps}")
+    # lcm-logger's one subscription has LCM's 30-message queue: at this rate it drops
+    # messages whenever it is descheduled for ~7 ms, which the recorder prevents by
+    # running it at real-time priority (auvstack.recorder; CI runs as root).
+    assert priority.startswith("SCHED_FIFO"), f"recorder ran at {priority} priority"
+    assert sum(gaps.values()) == 0, gaps

@@ -119,8 +119,7 @@ def test_offline_report_equals_replay_into_a_live_monitor(procs, lcm_url, tmp_pa
 
     bin_dir = Path(sys.executable).parent
     log = tmp_path / "pwm.lcmlog"
-    logger = procs.start(str(bin_dir / "lcm-logger"), "-q", "-f", f"--lcm-url={lcm_url}",
-                         str(log))
+    logger = procs.record(lcm_url, log)
     time.sleep(0.5)
     bus = Bus(lcm_url)
     rng = np.random.default_rng(0)
