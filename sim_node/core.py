@@ -40,7 +40,7 @@ import numba as nb
 import numpy as np
 
 from auvstack import CONTROL_PERIOD_S
-from auvstack.t200 import T200Table, load_table, thrust_from_pwm
+from auvstack.t200 import PWM_MAX, PWM_MIN, PWM_STOP, T200Table, load_table, thrust_from_pwm
 from auvstack.vehicle import Vehicle, rigid_body_mass_matrix
 
 NUM_RIGID = 13  # p(3) q(4) ν(6)
@@ -267,14 +267,36 @@ def _rhs(x, f_ss, i, M_inv, mass, r_g, I_o, MA, Dl, Dq, W, B, r_b, T, ts, tau_r,
 
 
 @nb.njit(cache=True)
-def _rk4_one(x, f_ss, i, h, substeps, M_inv, mass, r_g, I_o, MA, Dl, Dq, W, B, r_b, T,
-             ts, tau_r, vc):
+def _steady_thrust_row(pwm, table_pwm, table_thrust, out):
+    """f_ss of one vehicle: the T200 table interpolated linearly (``thrust_from_pwm``,
+    the same numbers as ``np.interp``) after the ESC clamp; a non-finite PWM stops."""
+    last = table_pwm.shape[0] - 1
+    for j in range(pwm.shape[0]):
+        u = pwm[j]
+        if not np.isfinite(u):
+            u = PWM_STOP
+        u = min(max(u, PWM_MIN), PWM_MAX)
+        if u <= table_pwm[0]:
+            out[j] = table_thrust[0]
+            continue
+        if u >= table_pwm[last]:
+            out[j] = table_thrust[last]
+            continue
+        k = np.searchsorted(table_pwm, u, side="right") - 1
+        w = (u - table_pwm[k]) / (table_pwm[k + 1] - table_pwm[k])
+        out[j] = table_thrust[k] + w * (table_thrust[k + 1] - table_thrust[k])
+
+
+@nb.njit(cache=True)
+def _rk4_one(x, pwm, i, h, substeps, scratch, table_pwm, table_thrust, M_inv, mass, r_g,
+             I_o, MA, Dl, Dq, W, B, r_b, T, ts, tau_r, vc):
+    """RK4 (Fossen 2021, appendix B) of vehicle i over ``substeps`` steps of ``h``, PWM
+    held; ``scratch`` (6, n_state) is this vehicle's workspace, so the loop allocates
+    nothing."""
     n = x.shape[0]
-    k1 = np.empty(n)
-    k2 = np.empty(n)
-    k3 = np.empty(n)
-    k4 = np.empty(n)
-    tmp = np.empty(n)
+    k1, k2, k3, k4, tmp = scratch[0], scratch[1], scratch[2], scratch[3], scratch[4]
+    f_ss = scratch[5, : pwm.shape[0]]
+    _steady_thrust_row(pwm, table_pwm, table_thrust, f_ss)
     for _ in range(substeps):
         _rhs(x, f_ss, i, M_inv, mass, r_g, I_o, MA, Dl, Dq, W, B, r_b, T, ts, tau_r, vc, k1)
         for j in range(n):
@@ -294,19 +316,21 @@ def _rk4_one(x, f_ss, i, h, substeps, M_inv, mass, r_g, I_o, MA, Dl, Dq, W, B, r
 
 
 @nb.njit(cache=True, parallel=True)
-def _rk4_batch_parallel(x, f_ss, h, substeps, M_inv, mass, r_g, I_o, MA, Dl, Dq, W, B, r_b,
-                        T, ts, tau_r, vc):
+def _rk4_batch_parallel(x, pwm, h, substeps, table_pwm, table_thrust, M_inv, mass, r_g, I_o,
+                        MA, Dl, Dq, W, B, r_b, T, ts, tau_r, vc):
+    scratch = np.empty((x.shape[0], 6, x.shape[1]))
     for i in nb.prange(x.shape[0]):
-        _rk4_one(x[i], f_ss[i], i, h, substeps, M_inv, mass, r_g, I_o, MA, Dl, Dq, W, B,
-                 r_b, T, ts, tau_r, vc)
+        _rk4_one(x[i], pwm[i], i, h, substeps, scratch[i], table_pwm, table_thrust, M_inv,
+                 mass, r_g, I_o, MA, Dl, Dq, W, B, r_b, T, ts, tau_r, vc)
 
 
 @nb.njit(cache=True)
-def _rk4_batch_serial(x, f_ss, h, substeps, M_inv, mass, r_g, I_o, MA, Dl, Dq, W, B, r_b,
-                      T, ts, tau_r, vc):
+def _rk4_batch_serial(x, pwm, h, substeps, table_pwm, table_thrust, M_inv, mass, r_g, I_o,
+                      MA, Dl, Dq, W, B, r_b, T, ts, tau_r, vc):
+    scratch = np.empty((6, x.shape[1]))
     for i in range(x.shape[0]):
-        _rk4_one(x[i], f_ss[i], i, h, substeps, M_inv, mass, r_g, I_o, MA, Dl, Dq, W, B,
-                 r_b, T, ts, tau_r, vc)
+        _rk4_one(x[i], pwm[i], i, h, substeps, scratch, table_pwm, table_thrust, M_inv,
+                 mass, r_g, I_o, MA, Dl, Dq, W, B, r_b, T, ts, tau_r, vc)
 
 
 @nb.njit(cache=True)
@@ -359,9 +383,9 @@ def step(
         raise ValueError(
             f"pwm_us has shape {pwm.shape}, expected {(x.shape[0], x.shape[1] - NUM_RIGID)}"
         )
-    f_ss = np.ascontiguousarray(steady_thrust(pwm, params), dtype=float)
     kernel = _rk4_batch_parallel if x.shape[0] >= _PARALLEL_MIN_BATCH else _rk4_batch_serial
-    kernel(x, f_ss, dt / substeps, substeps, *_kernel_args(params))
+    kernel(x, np.ascontiguousarray(pwm), dt / substeps, substeps, params.table.pwm_us,
+           params.table.thrust_n, *_kernel_args(params))
     return SimState(x=x, t=state.t + dt)
 
 

@@ -167,3 +167,15 @@ def test_step_is_pure_and_batch_independent():
     np.testing.assert_array_equal(s.x, x_before)
     single = core.step(core.SimState(s.x[1:2], 0.0), pwm[1:2], core.make_params(v, 1))
     np.testing.assert_allclose(out.x[1], single.x[0], rtol=0, atol=1e-14)
+
+
+def test_kernel_thrust_lookup_equals_the_t200_module():
+    """The integrator's in-kernel table lookup is ``thrust_from_pwm`` exactly: the ESC
+    clamp, a non-finite PWM stopping the thruster, linear interpolation."""
+    table = core.make_params(load_vehicle("mola"), 1).table
+    rng = np.random.default_rng(3)
+    pwm = np.concatenate([rng.uniform(1000, 2000, 4000), np.arange(1100, 1901, 4.0),
+                          [np.nan, np.inf, -np.inf, 1100, 1900, 1499.9, 1500.1]])
+    out = np.empty_like(pwm)
+    core._steady_thrust_row(pwm, table.pwm_us, table.thrust_n, out)
+    np.testing.assert_allclose(out, thrust_from_pwm(pwm, table), rtol=0, atol=1e-12)
