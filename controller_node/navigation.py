@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from auvstack.rotations import quat_to_rotmat
+from auvstack.rotations import cross, quat_to_rotmat
 
 
 class DeadReckoning:
@@ -78,7 +78,7 @@ class DeadReckoning:
             return np.zeros_like(self.v_body)
         R = quat_to_rotmat(self.quaternion)
         gravity_body = np.einsum("nji,j->ni", R, np.array([0.0, 0.0, self.g]))
-        return self.specific_force + gravity_body - np.cross(self.omega, self.v_body)
+        return self.specific_force + gravity_body - cross(self.omega, self.v_body)
 
     def predict(self, time_us: int, dvl_fresh) -> None:
         """Advance to ``time_us``. ``dvl_fresh`` (bool or (N,)): a DVL velocity arrived
@@ -98,7 +98,7 @@ class DeadReckoning:
         a_now = self._v_dot()
         a_prev = a_now if self._a_prev is None else self._a_prev
         propagated = self.v_body + 0.5 * (a_prev + a_now) * dt  # trapezoidal
-        measured = self.v_dvl - np.cross(self.omega, self.r_dvl)
+        measured = self.v_dvl - cross(self.omega, self.r_dvl)
         self.v_body = np.where(fresh[:, None], measured, propagated)
         self._a_prev = self._v_dot()
         v_ned = np.einsum("nij,nj->ni", R, self.v_body)

@@ -334,9 +334,12 @@ def _rk4_batch_serial(x, pwm, h, substeps, table_pwm, table_thrust, M_inv, mass,
 
 
 @nb.njit(cache=True)
-def _rhs_batch(x, f_ss, M_inv, mass, r_g, I_o, MA, Dl, Dq, W, B, r_b, T, ts, tau_r, vc, out):
+def _rhs_batch(x, pwm, table_pwm, table_thrust, M_inv, mass, r_g, I_o, MA, Dl, Dq, W, B, r_b,
+               T, ts, tau_r, vc, out):
+    f_ss = np.empty(pwm.shape[1])
     for i in range(x.shape[0]):
-        _rhs(x[i], f_ss[i], i, M_inv, mass, r_g, I_o, MA, Dl, Dq, W, B, r_b, T, ts, tau_r, vc,
+        _steady_thrust_row(pwm[i], table_pwm, table_thrust, f_ss)
+        _rhs(x[i], f_ss, i, M_inv, mass, r_g, I_o, MA, Dl, Dq, W, B, r_b, T, ts, tau_r, vc,
              out[i])
 
 
@@ -359,9 +362,10 @@ def steady_thrust(pwm_us: np.ndarray, params: Params) -> np.ndarray:
 
 def derivative(state: SimState, pwm_us: np.ndarray, params: Params) -> np.ndarray:
     """ẋ of every vehicle (module docstring) — used for the IMU's specific force."""
-    out = np.empty_like(state.x)
-    f_ss = np.ascontiguousarray(steady_thrust(pwm_us, params), dtype=float)
-    _rhs_batch(np.ascontiguousarray(state.x), f_ss, *_kernel_args(params), out)
+    x = np.ascontiguousarray(state.x, dtype=float)
+    out = np.empty_like(x)
+    _rhs_batch(x, np.ascontiguousarray(pwm_us, dtype=float), params.table.pwm_us,
+               params.table.thrust_n, *_kernel_args(params), out)
     return out
 
 

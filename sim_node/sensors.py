@@ -13,7 +13,7 @@ from typing import NamedTuple
 import numpy as np
 
 from auvstack import CONTROL_PERIOD_S
-from auvstack.rotations import euler_to_quat, quat_multiply, quat_to_rotmat
+from auvstack.rotations import cross, euler_to_quat, quat_multiply, quat_to_rotmat
 from auvstack.vehicle import Vehicle
 
 DVL_SENTINEL = -32.768  # senlcm.dvl_t.BTV_SENTINAL
@@ -62,7 +62,7 @@ def dvl(position, quaternion, nu, vehicle: Vehicle, rng, noise: bool) -> DvlRead
     cfg = vehicle.sensors.dvl
     n = position.shape[0]
     r_dvl = np.asarray(cfg["position"])
-    v = nu[:, :3] + np.cross(nu[:, 3:], r_dvl)
+    v = nu[:, :3] + cross(nu[:, 3:], r_dvl)
     R = quat_to_rotmat(quaternion)
     p_dvl = position + R @ r_dvl
     altitude = vehicle.seabed_depth - p_dvl[:, 2]
@@ -91,7 +91,7 @@ def imu(quaternion, nu, nu_dot, vehicle: Vehicle, rng, noise: bool) -> ImuReadin
     n = quaternion.shape[0]
     R = quat_to_rotmat(quaternion)
     gravity_body = np.einsum("nji,j->ni", R, np.array([0.0, 0.0, vehicle.g]))
-    f = nu_dot[:, :3] + np.cross(nu[:, 3:], nu[:, :3]) - gravity_body
+    f = nu_dot[:, :3] + cross(nu[:, 3:], nu[:, :3]) - gravity_body
     q = quaternion
     w = nu[:, 3:].copy()
     if noise:

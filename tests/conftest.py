@@ -21,6 +21,11 @@ PYTHON = sys.executable
 @pytest.fixture
 def lcm_url() -> str:
     """A multicast URL of this test's own (random group and port, ttl 0)."""
+    return fresh_lcm_url()
+
+
+def fresh_lcm_url() -> str:
+    """A new random multicast group and port (ttl 0)."""
     group = f"239.255.{random.randint(1, 254)}.{random.randint(1, 254)}"
     # A large receive buffer: the test process may be descheduled while a lockstep run
     # publishes thousands of messages per second.
