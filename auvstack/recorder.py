@@ -18,13 +18,15 @@ the rest of the machine nothing but the microseconds it takes to copy a message.
 need ``CAP_SYS_NICE`` (root); without it the shim says so in one line and records at
 normal priority, which may drop messages at full lockstep speed on a loaded machine.
 
-Measured (``tests/test_faults.py``: 10 min of sim time in ~29 s, ~3,600 msg/s, on this
+Measured (``tests/test_faults.py``: 10 min of sim time in ~27 s, ~3,900 msg/s, on this
 2-core VM): at normal priority ~150 messages lost per run; at SCHED_FIFO none in 8 runs
-of 8. With other work keeping both cores busy (two training runs, even at nice 19),
-SCHED_FIFO still lost a burst or a few in 5 runs of 6 -- a higher priority for the main
-thread alone did not help, and the kernel dropped nothing (``RcvbufErrors`` 0), which
-points at the hypervisor descheduling a busy VM's vCPU (/proc/stat shows ~1.5 % steal
-then). So record full-speed lockstep missions on a machine with a core to spare.
+of 8. While other work keeps both cores busy (two training runs, even at nice 19),
+SCHED_FIFO still loses a burst or a few in most runs. That is the machine, not the
+logger: a SCHED_FIFO process that only sleeps 1 ms and measures its wake-up saw 7 stalls
+over 5 ms (max 8.5 ms) in 20 s under that load and none in 10 s without it -- the
+hypervisor deschedules a busy VM's vCPU. A higher priority for lcm-logger's main thread
+alone did not help and the kernel dropped nothing (``RcvbufErrors`` 0). So record
+full-speed lockstep missions on a machine with a core to spare.
 """
 
 from __future__ import annotations
