@@ -21,11 +21,11 @@ RUN =
 endif
 
 .PHONY: all venv run-sim test lcmtypes spy replay bench bench-sim bench-power lint fit-power \
-        bench-controller tune-pid train-hp train-ea eval eval-lcm faults clean help
+        bench-controller tune-pid train-hp train-ea fig2 eval eval-lcm faults clean help
 
 help:
 	@echo "targets: run-sim test lcmtypes spy replay LOG=... bench lint fit-power tune-pid"
-	@echo "         train-hp train-ea eval eval-lcm faults   (ISOLATE=1: private network namespace)"
+	@echo "         train-hp train-ea fig2 eval eval-lcm faults   (ISOLATE=1: private network namespace)"
 
 venv: $(STAMP)
 
@@ -78,6 +78,13 @@ train-hp: $(STAMP)
 
 train-ea: $(STAMP)
 	$(PY) -m controller_node.train --config controller_node/config/train_tqc_ea.yaml $(ARGS)
+
+# The paper's Fig. 2: SAC and TD3 on TQC-HP's env, reward, seed and budget (~35 min each
+# here), then the figure and table (results/fig2_algorithms.png, results/fig2.md).
+fig2: $(STAMP)
+	for a in sac td3; do test -f runs/fig2-$$a/policy.safetensors || $(PY) -m controller_node.train \
+	    --config controller_node/config/fig2_$$a.yaml --no-ship --out runs/fig2-$$a || exit 1; done
+	$(PY) -m evaluation.fig2
 
 eval: $(STAMP)
 	$(PY) -m evaluation $(ARGS)

@@ -41,7 +41,7 @@ from pathlib import Path
 
 from auvstack.cli import OneLineArgumentParser, run_main
 from auvstack.errors import ConfigError
-from auvstack.lcmio import resolve_url
+from auvstack.lcmio import open_lcm, resolve_url
 
 PROG = "recorder"
 LOGGER_RT_PRIORITY = 10
@@ -147,7 +147,12 @@ def _record(argv) -> int:
                    help="lcm-logger's fflush + fdatasync interval (default: %(default)s ms)")
     p.add_argument("--verbose", action="store_true", help="let lcm-logger print its summary")
     args = p.parse_args(argv)
+    if args.flush_interval < 1:
+        raise ConfigError(f"--flush-interval {args.flush_interval}: must be >= 1 ms")
     url = resolve_url(args.lcm_url)
+    # The nodes' own check first: the ttl > 0 warning, and the loopback-route hint in one
+    # line where multicast is unusable (lcm-logger would only print "Couldn't initialize").
+    open_lcm(url, PROG)
     binary = logger_binary()
     out = Path(args.file)
     if not out.parent.is_dir():
@@ -160,8 +165,6 @@ def _record(argv) -> int:
     argv_logger = [binary, "-f", f"--lcm-url={url}", str(out)]
     if not args.verbose:
         argv_logger.insert(1, "-q")
-    if args.flush_interval < 1:
-        raise ConfigError(f"--flush-interval {args.flush_interval}: must be >= 1 ms")
     argv_logger.insert(1, f"--flush-interval={args.flush_interval}")
     os.execv(binary, argv_logger)
     return 0  # not reached
