@@ -24,7 +24,7 @@ import numpy as np
 
 from auvstack import metrics
 from auvstack.cli import OneLineArgumentParser, run_main
-from auvstack.recorder import recorder_command
+from auvstack.recorder import start_recorder
 from auvstack.vehicle import load_vehicle
 from controller_node import task
 from controller_node.controllers import SHIPPED_POLICIES, load_controller
@@ -71,14 +71,15 @@ def run_controller(name: str, starts: np.ndarray, log_dir: Path) -> dict:
     py = sys.executable
     log = log_dir / f"eval_lcm_{name}.lcmlog"
     cmds = [
-        recorder_command(url, log),
         [py, "-m", "sim_node", "--lockstep", "--noise", "off", "--lcm-url", url],
         [py, "-m", "power_monitor", "--lcm-url", url],
         [py, "-m", "controller_node", "--controller", name, "--clock", "sim", "--lcm-url", url],
     ]
-    # Own process groups, so that a signal reaches whatever each one started.
-    procs = [subprocess.Popen(c, cwd=ROOT, env=env, stdout=subprocess.DEVNULL,
-                              stderr=subprocess.DEVNULL, start_new_session=True) for c in cmds]
+    # The recorder first and subscribed; own process groups, so that a signal reaches
+    # whatever each one started.
+    quiet = dict(cwd=ROOT, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    procs = [start_recorder(url, log, **quiet)]
+    procs += [subprocess.Popen(c, start_new_session=True, **quiet) for c in cmds]
     try:
         bus = Bus(url)
         rows = []

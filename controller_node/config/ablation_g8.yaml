@@ -1,0 +1,25 @@
+# Ablation: TQC-HP (v2) with gradient_steps 8 instead of 4, 200 k env steps (README, "Ablation").
+name: ablation-tqc-hp-g8
+algo: tqc
+seed: 1
+n_envs: 16
+total_env_steps: 200000
+gradient_steps: 8          # per batched env step of 16 envs: update-to-data ratio 0.5
+batch_size: 256
+learning_rate: 0.0005
+buffer_size: 1000000
+learning_starts: 5000
+gamma: 0.98
+tau: 0.005
+net_arch: [256, 256]
+torch_threads: 1
+checkpoint_every: 50000
+log_every: 10000
+top_quantiles_to_drop_per_net: 2
+n_quantiles: 25
+n_critics: 2
+env:
+  reward: tqc-hp
+  reward_scale: 0.1        # constant positive rescaling of eq. 5 (keeps Q values O(100))
+  start_distribution: wide
+  domain_randomization: false
