@@ -8,6 +8,7 @@ messages the same way and never lets a bad byte string escape a handler.
 from __future__ import annotations
 
 import os
+import select
 import sys
 import time
 import urllib.parse
@@ -91,6 +92,26 @@ def handle(lc, timeout_ms: int) -> None:
         lc.handle_timeout(max(0, int(timeout_ms)))
     except OSError:
         pass  # interrupted by a signal; the caller's loop checks whether to stop
+
+
+def handle_soon(lc, spin_s: float, timeout_ms: float) -> None:
+    """Wait for the next message: poll the socket for up to ``spin_s``, then block.
+
+    For lockstep only, where a reply is expected within a few hundred µs: on a virtual
+    machine a blocked process lets its vCPU halt, and waking a halted vCPU costs about
+    as much as the reply itself (measured: lockstep 1,750 steps/s idle vs 2,100 with the
+    cores kept busy). Polling briefly keeps the vCPU awake; it costs CPU only while a
+    reply is due."""
+    fd = lc.fileno()
+    end = time.perf_counter() + spin_s
+    while True:
+        ready, _, _ = select.select([fd], [], [], 0)
+        if ready:
+            handle(lc, 0)
+            return
+        if time.perf_counter() >= end:
+            break
+    handle(lc, timeout_ms)
 
 
 def now_us() -> int:

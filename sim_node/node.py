@@ -19,6 +19,8 @@ from auvstack.t200 import PWM_STOP
 from sim_node.simulator import Simulator
 
 PROG = "sim_node"
+# Lockstep: how long to poll for the PWM before blocking (lcmio.handle_soon).
+LOCKSTEP_SPIN_S = 0.002
 
 
 class SimNode:
@@ -130,7 +132,7 @@ class SimNode:
                     self.publish_tick(t_k)  # a lost tick or PWM must not deadlock the loop
                     last_tick = time.monotonic()
                     continue
-                lcmio.handle(self.lc, max(1, remaining * 1000))
+                lcmio.handle_soon(self.lc, LOCKSTEP_SPIN_S, max(1, remaining * 1000))
             if reset or not self.running:
                 continue
             self.apply(self.latest_pwm, t_k)

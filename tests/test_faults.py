@@ -258,10 +258,12 @@ def _record_ten_minute_mission(procs, lcm_url, log):
                 break
             except Exception:
                 continue
-    gaps = {ch: int(np.count_nonzero(np.diff(s) != 1)) for ch, s in seqs.items()}
+    # Missing sequence numbers per channel. A repeat is not a loss: the controller
+    # re-sends its identical answer (same sequence) when lockstep re-publishes a tick.
+    gaps = {ch: int(max(s) - min(s) + 1 - len(set(s))) for ch, s in seqs.items() if s}
     print(f"\nlogging: 12,000 lockstep steps (10 min sim time) in {wall:.1f} s, {total} messages "
           f"logged ({total / wall:.0f} msg/s) by lcm-logger at {priority} priority; "
-          f"sequence gaps per channel: {gaps}")
+          f"missing sequence numbers per channel: {gaps}")
     return priority, wall, total, gaps
 
 
