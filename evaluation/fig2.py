@@ -87,7 +87,7 @@ def main(argv=None) -> int:
             ax.plot(c["env_steps"], c["ep_reward_mean100"], label=label)
         seed = metas["TQC"]["seed"]
         ax.set_xlabel("environment steps")
-        ax.set_ylabel("episode reward, mean of last 100 (TQC-HP reward ×0.1)")
+        ax.set_ylabel("episode reward, mean of last 100")
         ax.set_title(f"Fig. 2: TQC vs SAC vs TD3, seed {seed}, 16 envs, 2 CPU cores")
         ax.grid(alpha=0.3)
         ax.legend()
