@@ -18,13 +18,17 @@ import navlcm
 import numpy as np
 import senlcm
 
-from auvstack import DEFAULT_GOAL_POSITION, lcmio, messages
+from auvstack import CONTROL_PERIOD_S, DEFAULT_GOAL_POSITION, lcmio, messages
 from auvstack.t200 import PWM_STOP
 from controller_node import task
 from controller_node.navigation import DeadReckoning
 
 PROG = "controller_node"
 OK = "OK"
+# Wall clock: step this long after a navigation sample arrives (PWM still reaches the
+# simulator or ESC bridge well before its next 50 ms step), locking at this rate.
+WALL_PHASE_OFFSET_S = 0.010
+WALL_PHASE_GAIN = 0.3
 
 
 class ControllerNode:
@@ -55,6 +59,7 @@ class ControllerNode:
         self.dr = DeadReckoning(vehicle.sensors.dvl["position"], vehicle.g,
                                 np.asarray(initial_fix, dtype=float)[None])
         self.dvl_fresh = False
+        self.sample_arrival: float | None = None  # monotonic time of the newest nav sample
         self.awaiting_first_tick = False
         self.last_tick_stamp: int | None = None
         self.last_pwm_bytes: bytes | None = None
@@ -88,6 +93,7 @@ class ControllerNode:
         def take():
             self.truth = messages.odometry_from_msg(msg)
             self.stamps["truth"] = self._receipt(msg)
+            self.sample_arrival = time.monotonic()
         return self._guard("truth", take)
 
     def _on_imu(self, msg):
@@ -95,6 +101,7 @@ class ControllerNode:
             q, w = messages.imu_from_msg(msg)
             self.dr.on_imu(q, w, np.asarray(msg.xyz_ddot, dtype=float))
             self.stamps["imu"] = self._receipt(msg)
+            self.sample_arrival = time.monotonic()
         return self._guard("imu", take)
 
     def _on_dvl(self, msg):
@@ -210,7 +217,7 @@ class ControllerNode:
             while self.running:
                 lcmio.handle(self.lc, 100)
             return
-        period = 0.05
+        period = CONTROL_PERIOD_S
         next_t = time.monotonic()
         while self.running:
             now = time.monotonic()
@@ -221,3 +228,18 @@ class ControllerNode:
             if now - next_t > 1.0:
                 next_t = now + period
             self.control_step(lcmio.now_us(), time.perf_counter())
+            next_t += self._phase_correction(next_t, period)
+
+    def _phase_correction(self, next_t: float, period: float) -> float:
+        """Wall clock: keep the own 20 Hz timer (INTERFACE.md) but pull its phase to
+        ``WALL_PHASE_OFFSET_S`` after the navigation samples' arrival (SIM_STATE or
+        IMU), so that every step reads a new sample. A free-running timer in phase
+        with the sensors reads some samples twice and skips others, which made the
+        tuned PID chatter (measured in-process: half the reads repeated -> hold power
+        ~140 W -> ~510 W). Without samples the timer runs free (stale-data checks)."""
+        if self.sample_arrival is None:
+            return 0.0
+        desired = self.sample_arrival + period + WALL_PHASE_OFFSET_S
+        error = (desired - next_t + period / 2) % period - period / 2
+        self.sample_arrival = None
+        return WALL_PHASE_GAIN * error

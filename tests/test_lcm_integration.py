@@ -96,3 +96,39 @@ def test_eval_lcm_equals_in_process_on_a_small_subset(tmp_path):
 
     rep = json.loads((tmp_path / "eval_lcm.json").read_text())
     assert rep["pid"]["max_abs_difference"] <= 1e-6
+
+
+def test_wall_clock_controller_locks_its_timer_to_the_samples(procs, lcm_url):
+    """--clock wall: the own 20 Hz timer pulls its phase to 10 ms after SIM_STATE
+    arrives, so every control step reads a new sample (controller_node.node)."""
+    import time
+
+    from auvstack import messages
+
+    procs.python("-m", "controller_node", "--controller", "pid", "--clock", "wall",
+                 "--lcm-url", lcm_url)
+    bus = Bus(lcm_url)
+    pwm_times: list[float] = []
+    bus.lc.subscribe("MOLA.THRUSTER_PWM", lambda ch, data: pwm_times.append(time.monotonic()))
+    state_times: list[float] = []
+    seq = 0
+    next_t = time.monotonic() + 0.013  # an arbitrary phase against the controller's timer
+    end = next_t + 6.0
+    while time.monotonic() < end:
+        while (left := next_t - time.monotonic()) > 0:
+            bus.lc.handle_timeout(max(1, int(left * 1000)))
+        m = messages.odometry_msg(np.array([1.0, 0, 4]), np.array([0, 0, 0, 1.0]), np.zeros(6))
+        m.header.sequence, m.header.timestamp = seq, int(time.time() * 1e6)
+        seq += 1
+        bus.publish("MOLA.SIM_STATE", m)
+        state_times.append(time.monotonic())
+        next_t += 0.05
+    lags = []
+    for t in pwm_times:
+        if t > state_times[-1] - 2.0 and t <= state_times[-1]:  # the last 2 s: locked
+            lags.append(t - max(s for s in state_times if s <= t))
+    p90 = float(np.percentile(lags, 90))
+    print(f"\nwall clock: PWM {1e3 * np.median(lags):.1f} ms after SIM_STATE (median, "
+          f"{len(lags)} steps), 90th percentile {1e3 * p90:.1f} ms, max {1e3 * max(lags):.1f} ms")
+    assert len(lags) >= 35
+    assert 0.004 < np.median(lags) < 0.02 and p90 < 0.025
