@@ -169,6 +169,9 @@ def train(cfg: dict, out: Path, resume: bool = False) -> Path:
     start = 0
     ckpt = out / "checkpoint.zip"
     if resume and ckpt.exists():
+        import torch
+
+        torch.set_num_threads(max(1, cfg["torch_threads"]))  # as make_model does
         cls = {"tqc": TQC, "sac": SAC, "td3": TD3}[cfg["algo"]]
         model = cls.load(ckpt, env=env, device="cpu")
         model.load_replay_buffer(out / "replay_buffer.pkl")
