@@ -94,7 +94,8 @@ def make_model(cfg: dict, env, tensorboard_dir: str | None):
     return TD3("MlpPolicy", env, action_noise=noise, **common)
 
 
-def build_callback(cfg: dict, out: Path, total: int, start_steps: int):
+def build_callback(cfg: dict, out: Path, total: int, start_steps: int,
+                   prior_wall_s: float = 0.0):
     from stable_baselines3.common.callbacks import BaseCallback
 
     class ProgressCSV(BaseCallback):
@@ -143,7 +144,10 @@ def build_callback(cfg: dict, out: Path, total: int, start_steps: int):
                 self.last_ckpt = steps
                 self.model.save(out / "checkpoint.zip")
                 self.model.save_replay_buffer(out / "replay_buffer.pkl")
-                (out / "checkpoint.json").write_text(json.dumps({"env_steps": steps}))
+                # Wall time summed over resumes, so that meta.json reports the whole run.
+                (out / "checkpoint.json").write_text(json.dumps({
+                    "env_steps": steps,
+                    "wall_time_s": round(prior_wall_s + time.time() - self.t0, 1)}))
             return True
 
         def _on_training_end(self) -> None:
@@ -166,7 +170,7 @@ def train(cfg: dict, out: Path, resume: bool = False) -> Path:
         tb = str(out / "tb")
     except ImportError:
         tb = None
-    start = 0
+    start, prior_wall = 0, 0.0
     ckpt = out / "checkpoint.zip"
     if resume and ckpt.exists():
         import torch
@@ -175,15 +179,18 @@ def train(cfg: dict, out: Path, resume: bool = False) -> Path:
         cls = {"tqc": TQC, "sac": SAC, "td3": TD3}[cfg["algo"]]
         model = cls.load(ckpt, env=env, device="cpu")
         model.load_replay_buffer(out / "replay_buffer.pkl")
-        start = int(json.loads((out / "checkpoint.json").read_text())["env_steps"])
+        ckpt_info = json.loads((out / "checkpoint.json").read_text())
+        start = int(ckpt_info["env_steps"])
+        prior_wall = float(ckpt_info.get("wall_time_s", 0.0))
         sys.stderr.write(f"resuming {cfg['name']} from {start} env steps\n")
     else:
         model = make_model(cfg, env, tb)
     total = cfg["total_env_steps"]
     t0 = time.time()
-    model.learn(total_timesteps=total - start, callback=build_callback(cfg, out, total, start),
+    model.learn(total_timesteps=total - start,
+                callback=build_callback(cfg, out, total, start, prior_wall),
                 reset_num_timesteps=not resume)
-    wall = time.time() - t0
+    wall = prior_wall + time.time() - t0
     model.save(out / "final_model.zip")
     meta = {
         "name": cfg["name"], "algo": cfg["algo"], "config": cfg, "seed": cfg["seed"],
