@@ -69,3 +69,31 @@ def test_domain_randomization_changes_parameters():
     env = AUVVecEnv(8, EnvConfig(domain_randomization=True), seed=0)
     env.reset()
     assert np.std(env.batch.params.mass) > 0 and np.std(env.batch.params.thrust_scale) > 0
+
+
+def test_training_checkpoints_and_resumes(tmp_path):
+    """controller_node.train: a checkpoint mid-run, then --resume continues from it (the
+    env-step count, the CSV log and the wall time carry over)."""
+    import json
+
+    import yaml
+
+    from controller_node import train
+
+    cfg = yaml.safe_load((train.ROOT / "controller_node/config/train_tqc_hp.yaml").read_text())
+    # 2 envs x 800 steps: each run segment ends one 800-step episode per env (a CSV row).
+    cfg.update(n_envs=2, total_env_steps=1600, gradient_steps=1, batch_size=32,
+               buffer_size=5000, learning_starts=200, net_arch=[16, 16], n_quantiles=5,
+               checkpoint_every=800, log_every=400, name="resume-test")
+    path = tmp_path / "cfg.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    out = tmp_path / "run"
+    assert train.main(["--config", str(path), "--out", str(out), "--no-ship"]) == 0
+    first = json.loads((out / "checkpoint.json").read_text())
+    assert first["env_steps"] >= 800 and first["wall_time_s"] > 0
+    assert train.main(["--config", str(path), "--out", str(out), "--no-ship", "--resume",
+                       "--total-steps", "3200"]) == 0
+    meta = json.loads((out / "meta.json").read_text())
+    assert meta["env_steps"] == 3200 and meta["wall_time_s"] >= first["wall_time_s"]
+    steps = np.genfromtxt(out / "progress.csv", delimiter=",", names=True)["env_steps"]
+    assert steps.max() > 1600
