@@ -48,6 +48,8 @@ def load_config(path: str) -> dict:
             c.fail(k, "must be a non-negative integer")
     for k in ("learning_rate", "gamma", "tau"):
         c.number(raw[k], k, positive=True)
+    if "action_noise_std" in raw:
+        c.number(raw["action_noise_std"], "action_noise_std", positive=True)
     if not isinstance(raw["net_arch"], list) or not all(isinstance(x, int) and x > 0
                                                         for x in raw["net_arch"]):
         c.fail("net_arch", "must be a list of positive layer widths")
