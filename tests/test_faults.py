@@ -233,7 +233,8 @@ while True:
 
 def _record_ten_minute_mission(procs, lcm_url, log):
     """One 12,000-step lockstep mission recorded by the product's recorder; returns
-    (recorder priority, wall seconds, messages logged, sequence gaps per channel)."""
+    (recorder priority, wall seconds, messages logged, missing sequence numbers per
+    channel)."""
     logger = procs.record(lcm_url, log)
     priority = priority_of(logger.pid)
     start_lockstep_stack(procs, lcm_url, "pid", noise="on")
