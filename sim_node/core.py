@@ -40,7 +40,7 @@ import numba as nb
 import numpy as np
 
 from auvstack import CONTROL_PERIOD_S
-from auvstack.t200 import PWM_MAX, PWM_MIN, PWM_STOP, T200Table, load_table, thrust_from_pwm
+from auvstack.t200 import PWM_MAX, PWM_MIN, PWM_STOP, T200Table, load_table
 from auvstack.vehicle import Vehicle, rigid_body_mass_matrix
 
 NUM_RIGID = 13  # p(3) q(4) ν(6)
@@ -349,23 +349,20 @@ _PARALLEL_MIN_BATCH = 512
 
 
 def _kernel_args(params: Params):
-    return (params.M_inv, params.mass, params.r_g, params.inertia_o, params.added_mass,
+    """The model arrays every kernel takes after its own arguments: the T200 table
+    (the steady thrust is looked up inside the kernel), then the rigid-body model."""
+    return (params.table.pwm_us, params.table.thrust_n,
+            params.M_inv, params.mass, params.r_g, params.inertia_o, params.added_mass,
             params.linear_damping, params.quadratic_damping, params.weight, params.buoyancy,
             params.r_b, params.T, params.thrust_scale, params.rotor_time_constant,
             params.current_ned)
-
-
-def steady_thrust(pwm_us: np.ndarray, params: Params) -> np.ndarray:
-    """f_ss: the measured T200 bollard thrust of each PWM (clamped to 1100-1900 µs)."""
-    return thrust_from_pwm(pwm_us, params.table)
 
 
 def derivative(state: SimState, pwm_us: np.ndarray, params: Params) -> np.ndarray:
     """ẋ of every vehicle (module docstring) — used for the IMU's specific force."""
     x = np.ascontiguousarray(state.x, dtype=float)
     out = np.empty_like(x)
-    _rhs_batch(x, np.ascontiguousarray(pwm_us, dtype=float), params.table.pwm_us,
-               params.table.thrust_n, *_kernel_args(params), out)
+    _rhs_batch(x, np.ascontiguousarray(pwm_us, dtype=float), *_kernel_args(params), out)
     return out
 
 
@@ -388,8 +385,7 @@ def step(
             f"pwm_us has shape {pwm.shape}, expected {(x.shape[0], x.shape[1] - NUM_RIGID)}"
         )
     kernel = _rk4_batch_parallel if x.shape[0] >= _PARALLEL_MIN_BATCH else _rk4_batch_serial
-    kernel(x, np.ascontiguousarray(pwm), dt / substeps, substeps, params.table.pwm_us,
-           params.table.thrust_n, *_kernel_args(params))
+    kernel(x, np.ascontiguousarray(pwm), dt / substeps, substeps, *_kernel_args(params))
     return SimState(x=x, t=state.t + dt)
 
 

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from auvstack.recorder import recorder_command, stop_recorder, wait_until_logging
+from auvstack.recorder import start_recorder
 
 ROOT = Path(__file__).resolve().parent.parent
 PYTHON = sys.executable
@@ -51,8 +51,9 @@ class Procs:
 
     def record(self, url: str, path) -> subprocess.Popen:
         """The product's recorder: the real lcm-logger, at raised priority, subscribed."""
-        proc = self.start(*recorder_command(url, path))
-        wait_until_logging(proc)
+        proc = start_recorder(url, path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                              cwd=ROOT, text=True)
+        self.procs.append(proc)
         return proc
 
     def stop_all(self):
@@ -79,11 +80,6 @@ def procs():
     p = Procs()
     yield p
     p.stop_all()
-
-
-def stop_logger(proc: subprocess.Popen) -> None:
-    """Stop the recorder (lcm-logger) and let it close its file."""
-    stop_recorder(proc)
 
 
 def run_cli(*args: str, timeout: float = 60, **kw) -> subprocess.CompletedProcess:

@@ -18,11 +18,10 @@ from conftest import (
     run_lockstep_episode,
     sim_reset_msg,
     start_lockstep_stack,
-    stop_logger,
 )
 
 from auvstack import messages
-from auvstack.recorder import priority_of
+from auvstack.recorder import priority_of, stop_recorder
 from evaluation.rollout import FIG3_START
 
 
@@ -243,7 +242,7 @@ def _record_ten_minute_mission(procs, lcm_url, log):
     run_lockstep_episode(bus, FIG3_START, 12_000, timeout=600)
     wall = time.monotonic() - t0
     time.sleep(1.0)  # more than the logger's 100 ms flush interval
-    stop_logger(logger)
+    stop_recorder(logger)
     procs.stop_all()
     seqs: dict[str, list[int]] = {}
     total = 0

@@ -115,7 +115,9 @@ def test_offline_report_equals_replay_into_a_live_monitor(procs, lcm_url, tmp_pa
     import time
     from pathlib import Path
 
-    from conftest import Bus, stop_logger
+    from conftest import Bus
+
+    from auvstack.recorder import stop_recorder
 
     bin_dir = Path(sys.executable).parent
     log = tmp_path / "pwm.lcmlog"
@@ -131,7 +133,7 @@ def test_offline_report_equals_replay_into_a_live_monitor(procs, lcm_url, tmp_pa
         bus.publish("MOLA.THRUSTER_PWM", m)
         bus.spin(0.002)
     time.sleep(1.0)  # more than the logger's 100 ms flush interval
-    stop_logger(logger)
+    stop_recorder(logger)
     offline = json.loads(run_cli("-m", "power_monitor", "--log", str(log), "--json").stdout)
     import lcm
 
