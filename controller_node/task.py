@@ -131,4 +131,38 @@ def sample_starts_wide(rng: np.random.Generator, n: int, goal=DEFAULT_GOAL_POSIT
     return pos, euler_to_quat(rpy[:, 0], rpy[:, 1], rpy[:, 2])
 
 
-START_DISTRIBUTIONS = {"paper": sample_starts_paper, "wide": sample_starts_wide}
+def sample_starts_cover(rng: np.random.Generator, n: int, goal=DEFAULT_GOAL_POSITION):
+    """Starts that cover the 729 grid's attitudes as well as its box.
+
+    The grid's Euler-angle combinations of {0, ±π/2} put 15 % of its starts within
+    0.15 rad of upside down and 44 % at 2-2.5 rad from level; uniform roll, pitch and
+    yaw in [-π/2, π/2] ('wide') give 0.02 % and 9 %. Each start takes one of three
+    attitude sources with equal probability:
+
+    1. 'wide': roll, pitch, yaw uniform in [-π/2, π/2];
+    2. uniform over SO(3) (the paper's "without restriction in orientation");
+    3. each Euler angle one of {-π/2, 0, π/2} plus N(0, 0.15 rad) jitter, with the
+       position also drawn near the grid's values: x, y ∈ {-5, 0, 5} m plus N(0, 0.3 m),
+       z ∈ {2, 4, 6} m plus N(0, 0.15 m), clipped to the box.
+
+    Positions of sources 1 and 2 are uniform in the box of 'wide' (x, y within ±5 m of
+    the goal, z in 2-6 m)."""
+    pos, q = sample_starts_wide(rng, n, goal)
+    source = rng.integers(0, 3, n)
+    so3 = np.flatnonzero(source == 1)
+    g = rng.normal(size=(len(so3), 4))
+    q[so3] = g / np.linalg.norm(g, axis=1, keepdims=True)
+    near = np.flatnonzero(source == 2)
+    k = len(near)
+    if k:
+        goal = np.asarray(goal, dtype=float)
+        rpy = rng.choice([-np.pi / 2, 0.0, np.pi / 2], size=(k, 3)) + rng.normal(0, 0.15, (k, 3))
+        q[near] = euler_to_quat(rpy[:, 0], rpy[:, 1], rpy[:, 2])
+        xy = rng.choice([-5.0, 0.0, 5.0], size=(k, 2)) + rng.normal(0, 0.3, (k, 2))
+        pos[near, :2] = goal[:2] + np.clip(xy, -5, 5)
+        pos[near, 2] = np.clip(rng.choice([2.0, 4.0, 6.0], k) + rng.normal(0, 0.15, k), 2, 6)
+    return pos, q
+
+
+START_DISTRIBUTIONS = {"paper": sample_starts_paper, "wide": sample_starts_wide,
+                       "cover": sample_starts_cover}

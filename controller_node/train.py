@@ -32,7 +32,7 @@ _KEYS = {"name", "algo", "seed", "n_envs", "total_env_steps", "gradient_steps", 
          "learning_rate", "buffer_size", "learning_starts", "gamma", "tau", "net_arch",
          "torch_threads", "checkpoint_every", "log_every", "env"}
 _OPTIONAL = {"top_quantiles_to_drop_per_net", "n_quantiles", "n_critics", "ent_coef",
-             "action_noise_std"}
+             "action_noise_std", "max_wall_time_s"}
 _ENV_KEYS = {"reward", "reward_scale", "start_distribution", "domain_randomization"}
 
 
@@ -48,8 +48,9 @@ def load_config(path: str) -> dict:
             c.fail(k, "must be a non-negative integer")
     for k in ("learning_rate", "gamma", "tau"):
         c.number(raw[k], k, positive=True)
-    if "action_noise_std" in raw:
-        c.number(raw["action_noise_std"], "action_noise_std", positive=True)
+    for k in ("action_noise_std", "max_wall_time_s"):
+        if k in raw:
+            c.number(raw[k], k, positive=True)
     if not isinstance(raw["net_arch"], list) or not all(isinstance(x, int) and x > 0
                                                         for x in raw["net_arch"]):
         c.fail("net_arch", "must be a list of positive layer widths")
@@ -147,9 +148,19 @@ def build_callback(cfg: dict, out: Path, total: int, start_steps: int,
                 self.model.save(out / "checkpoint.zip")
                 self.model.save_replay_buffer(out / "replay_buffer.pkl")
                 # Wall time summed over resumes, so that meta.json reports the whole run.
+                wall_s = round(prior_wall_s + time.time() - self.t0, 1)
                 (out / "checkpoint.json").write_text(json.dumps({
-                    "env_steps": steps,
-                    "wall_time_s": round(prior_wall_s + time.time() - self.t0, 1)}))
+                    "env_steps": steps, "wall_time_s": wall_s}))
+                # A weights-only snapshot per checkpoint: the learning curve on the 729
+                # grid (wall time to beat the PID) is measured from these.
+                policy_export.export(self.model, out / "snapshots" / f"policy_{steps}.safetensors",
+                                     {"name": cfg["name"], "env_steps": steps,
+                                      "wall_time_s": wall_s})
+            budget = cfg.get("max_wall_time_s")
+            if budget and prior_wall_s + time.time() - self.t0 >= budget:
+                sys.stderr.write(f"[{cfg['name']}] wall-time budget {budget:.0f} s reached at "
+                                 f"{steps} env steps: stopping\n")
+                return False
             return True
 
         def _on_training_end(self) -> None:
@@ -194,9 +205,10 @@ def train(cfg: dict, out: Path, resume: bool = False) -> Path:
                 reset_num_timesteps=not resume)
     wall = prior_wall + time.time() - t0
     model.save(out / "final_model.zip")
+    steps = int(model.num_timesteps)  # < total_env_steps when max_wall_time_s stopped it
     meta = {
         "name": cfg["name"], "algo": cfg["algo"], "config": cfg, "seed": cfg["seed"],
-        "env_steps": total, "gradient_steps": int(model._n_updates),
+        "env_steps": steps, "gradient_steps": int(model._n_updates),
         "wall_time_s": round(wall, 1), "git_commit": git_commit(),
     }
     policy_export.export(model, out / "policy.safetensors", meta)

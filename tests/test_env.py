@@ -42,6 +42,21 @@ def test_paper_start_distribution_is_between_the_boxes():
     np.testing.assert_allclose(np.linalg.norm(q, axis=1), 1.0)
 
 
+def test_cover_start_distribution_reaches_the_grids_attitudes():
+    """'cover' stays in the wide box and, unlike 'wide', often starts near upside down
+    (15 % of the 729 grid is within 0.15 rad of it)."""
+    rng = np.random.default_rng(0)
+    goal = np.array([0, 0, 4.0])
+    theta = {}
+    for name in ("wide", "cover"):
+        pos, q = task.START_DISTRIBUTIONS[name](rng, 6000, goal)
+        assert np.all(np.abs(pos[:, :2] - goal[:2]) <= 5) and np.all((pos[:, 2] >= 2) & (pos[:, 2] <= 6))
+        np.testing.assert_allclose(np.linalg.norm(q, axis=1), 1.0)
+        _, e_th = task.pose_error(pos, q, goal, task.GOAL_QUATERNION)
+        theta[name] = np.linalg.norm(e_th, axis=1)
+    assert np.mean(theta["wide"] > 3.0) < 0.005 < 0.04 < np.mean(theta["cover"] > 3.0)
+
+
 def test_episodes_truncate_at_800_steps_with_terminal_observation():
     env = AUVVecEnv(2, EnvConfig(episode_steps=5), seed=0)
     env.reset()
@@ -97,3 +112,25 @@ def test_training_checkpoints_and_resumes(tmp_path):
     assert meta["env_steps"] == 3200 and meta["wall_time_s"] >= first["wall_time_s"]
     steps = np.genfromtxt(out / "progress.csv", delimiter=",", names=True)["env_steps"]
     assert steps.max() > 1600
+    # A weights-only snapshot per checkpoint (the learning curve on the grid).
+    snaps = sorted((out / "snapshots").glob("policy_*.safetensors"))
+    assert snaps and MLPPolicy.load(snaps[0]).metadata["name"] == "resume-test"
+
+
+def test_wall_time_budget_stops_training_early(tmp_path):
+    import json
+
+    import yaml
+
+    from controller_node import train
+
+    cfg = yaml.safe_load((train.ROOT / "controller_node/config/train_tqc_hp.yaml").read_text())
+    cfg.update(n_envs=2, total_env_steps=100_000, gradient_steps=1, batch_size=32,
+               buffer_size=5000, learning_starts=50, net_arch=[16, 16], n_quantiles=5,
+               checkpoint_every=0, log_every=400, name="budget-test", max_wall_time_s=1.0)
+    path = tmp_path / "cfg.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    out = tmp_path / "run"
+    assert train.main(["--config", str(path), "--out", str(out), "--no-ship"]) == 0
+    meta = json.loads((out / "meta.json").read_text())
+    assert 0 < meta["env_steps"] < 100_000 and 1.0 <= meta["wall_time_s"] < 30
