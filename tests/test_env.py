@@ -50,7 +50,8 @@ def test_cover_start_distribution_reaches_the_grids_attitudes():
     theta = {}
     for name in ("wide", "cover"):
         pos, q = task.START_DISTRIBUTIONS[name](rng, 6000, goal)
-        assert np.all(np.abs(pos[:, :2] - goal[:2]) <= 5) and np.all((pos[:, 2] >= 2) & (pos[:, 2] <= 6))
+        assert np.all(np.abs(pos[:, :2] - goal[:2]) <= 5)
+        assert np.all((pos[:, 2] >= 2) & (pos[:, 2] <= 6))
         np.testing.assert_allclose(np.linalg.norm(q, axis=1), 1.0)
         _, e_th = task.pose_error(pos, q, goal, task.GOAL_QUATERNION)
         theta[name] = np.linalg.norm(e_th, axis=1)

@@ -1,0 +1,100 @@
+"""A training run's learning curve on the 729 grid: every snapshot against the tuned PID.
+
+    python -m evaluation.curve RUN_DIR [--out FILE.md]
+
+``controller_node.train`` writes ``RUN_DIR/snapshots/policy_<env steps>.safetensors`` at
+each checkpoint (and ``RUN_DIR/policy.safetensors`` at the end). Each one flies the
+729 starts in-process (as ``make eval``); the table gives its env steps, wall time,
+Table II metrics and whether it beats the PID in RMSE z, RMSE θ and settling time (the
+TQC-HP target of issue #6) — the first row that does is the run's wall time to beat it.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+import sys
+from pathlib import Path
+
+from auvstack.cli import OneLineArgumentParser, run_main
+from auvstack.errors import ConfigError
+from auvstack.vehicle import load_vehicle
+from controller_node.controllers import load_controller
+from controller_node.policy_export import MLPPolicy
+from evaluation.rollout import evaluate, paper_grid, rollout
+from power_monitor.model import PowerModel
+
+
+def grid_summary(spec: str, vehicle, power: PowerModel) -> dict:
+    m = evaluate(rollout(load_controller(spec, vehicle), paper_grid(), vehicle), power)
+    ts = m.settling_time_s[m.settled]
+    return {"rmse_x": float(m.rmse_x.mean()), "rmse_y": float(m.rmse_y.mean()),
+            "rmse_z": float(m.rmse_z.mean()), "rmse_theta": float(m.rmse_theta.mean()),
+            "settling_time_s": float(ts.mean()) if len(ts) else float("nan"),
+            "settled": int(m.settled.sum()), "mean_power_w": float(m.mean_power_w.mean())}
+
+
+def beats_pid(s: dict, pid: dict) -> bool:
+    """Issue #6's TQC-HP target: lower RMSE z, RMSE θ and t_s than the PID, and every
+    episode settled (a mean t_s over fewer settled episodes would flatter it)."""
+    return (s["rmse_z"] < pid["rmse_z"] and s["rmse_theta"] < pid["rmse_theta"]
+            and s["settled"] == 729 and s["settling_time_s"] < pid["settling_time_s"])
+
+
+def snapshots(run: Path) -> list[Path]:
+    snaps = sorted((run / "snapshots").glob("policy_*.safetensors"),
+                   key=lambda p: int(re.findall(r"\d+", p.stem)[-1]))
+    final = run / "policy.safetensors"
+    return snaps + ([final] if final.exists() else [])
+
+
+def table(run: Path) -> str:
+    vehicle = load_vehicle("mola")
+    power = PowerModel(vehicle.supply_voltage)
+    paths = snapshots(run)
+    if not paths:
+        raise ConfigError("no snapshots/policy_*.safetensors or policy.safetensors "
+                          "(train with controller_node.train)", source=str(run))
+    pid = grid_summary("pid", vehicle, power)
+    rows = ["| policy | env steps | wall (min) | RMSE x | RMSE y | RMSE z | RMSE θ | t_s (s) "
+            "| settled | power (W) | beats PID (z, θ, t_s) |", "|" + "---|" * 11]
+
+    def row(label, steps, wall, s, mark):
+        return (f"| {label} | {steps} | {wall} | {s['rmse_x']:.2f} | {s['rmse_y']:.2f} | "
+                f"{s['rmse_z']:.3f} | {s['rmse_theta']:.3f} | {s['settling_time_s']:.2f} | "
+                f"{s['settled']}/729 | {s['mean_power_w']:.0f} | {mark} |")
+
+    rows.append(row("tuned PID", "–", "–", pid, "–"))
+    for path in paths:
+        meta = MLPPolicy.load(path).metadata or {}
+        if path.name == "policy.safetensors" and (run / "meta.json").exists():
+            meta = json.loads((run / "meta.json").read_text())
+        s = grid_summary(str(path), vehicle, power)
+        wall = meta.get("wall_time_s")
+        rows.append(row(path.stem, meta.get("env_steps", "?"),
+                        f"{wall / 60:.1f}" if wall is not None else "?", s,
+                        "yes" if beats_pid(s, pid) else "no"))
+    return "\n".join(rows) + "\n"
+
+
+def main(argv=None) -> int:
+    parser = OneLineArgumentParser(prog="evaluation.curve", description=__doc__)
+    parser.add_argument("run", help="a controller_node.train output folder")
+    parser.add_argument("--out", default=None, help="also write the table to this file")
+    args = parser.parse_args(argv)
+
+    def body():
+        run = Path(args.run)
+        if not run.is_dir():
+            raise ConfigError("not a folder", source=str(run))
+        text = f"# {run.name} on the 729 grid\n\nCommand: `python -m evaluation.curve {run}`\n\n"
+        text += table(run)
+        print(text, end="")
+        if args.out:
+            Path(args.out).write_text(text)
+
+    return run_main("evaluation.curve", body)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
