@@ -3,8 +3,9 @@
     make fig2                      (trains SAC and TD3, then this)
     python -m evaluation.fig2      (only this: collect, plot, tabulate)
 
-TQC is the shipped TQC-HP run (``models/tqc_hp``); SAC and TD3 are trained from
-``controller_node/config/fig2_{sac,td3}.yaml`` -- the TQC-HP config with only the
+TQC is the TQC-HP v2 run (``wide`` starts, 400 k env steps, stored in
+``results/fig2/tqc_*`` when it was the shipped policy); SAC and TD3 are trained from
+``controller_node/config/fig2_{sac,td3}.yaml`` -- that run's config with only the
 algorithm changed (TD3 adds its Gaussian exploration noise, σ = 0.1). A finished run in
 ``runs/fig2-*`` is copied into ``results/fig2/`` (curve, meta, weights-only policy), so
 the figure and the table are reproducible from a fresh clone without retraining.
@@ -47,9 +48,8 @@ def collect(runs_dir: Path = ROOT / "runs", store: Path = STORE) -> None:
 
 
 def sources(store: Path = STORE) -> dict[str, dict[str, Path]]:
-    tqc = ROOT / "models" / "tqc_hp"
-    out = {"TQC": {f: tqc / f for f in RUN_FILES}}
-    for algo in ("sac", "td3"):
+    out = {}
+    for algo in ("tqc", "sac", "td3"):
         out[algo.upper()] = {f: store / f"{algo}_{f}" for f in RUN_FILES}
     for label, files in out.items():
         for path in files.values():

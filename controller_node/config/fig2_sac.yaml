@@ -3,7 +3,7 @@ name: fig2-sac
 algo: sac
 seed: 1
 n_envs: 16
-total_env_steps: 400000   # the shipped TQC-HP's budget (models/tqc_hp/meta.json)
+total_env_steps: 400000   # the TQC-HP v2 run's budget (results/fig2/tqc_meta.json)
 gradient_steps: 4          # per batched env step of 16 envs: update-to-data ratio 0.25
 batch_size: 256
 learning_rate: 0.0005
