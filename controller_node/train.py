@@ -32,7 +32,7 @@ _KEYS = {"name", "algo", "seed", "n_envs", "total_env_steps", "gradient_steps", 
          "learning_rate", "buffer_size", "learning_starts", "gamma", "tau", "net_arch",
          "torch_threads", "checkpoint_every", "log_every", "env"}
 _OPTIONAL = {"top_quantiles_to_drop_per_net", "n_quantiles", "n_critics", "ent_coef",
-             "action_noise_std", "max_wall_time_s"}
+             "action_noise_std", "max_wall_time_s", "init_from"}
 _ENV_KEYS = {"reward", "reward_scale", "start_distribution", "domain_randomization"}
 
 
@@ -55,7 +55,38 @@ def load_config(path: str) -> dict:
                                                         for x in raw["net_arch"]):
         c.fail("net_arch", "must be a list of positive layer widths")
     c.keys(raw["env"], "env", set(), _ENV_KEYS)
+    if "init_from" in raw:
+        src = raw["init_from"]
+        if not isinstance(src, str) or not (ROOT / src).is_file():
+            c.fail("init_from", f"must name an SB3 checkpoint .zip (relative to the repository "
+                                f"root) that exists, got {src!r}")
     return raw
+
+
+def init_from(model, cfg: dict) -> dict:
+    """Start ``model`` from another run's networks (actor, critics, target critics and the
+    entropy coefficient); the optimisers and the replay buffer start fresh, because the
+    reward may differ (TQC-EA fine-tuned from TQC-HP). Returns what meta.json records."""
+    import torch
+
+    cls = type(model)
+    src_path = ROOT / cfg["init_from"]
+    src = cls.load(src_path, device="cpu")
+    try:
+        model.policy.load_state_dict(src.policy.state_dict())
+    except RuntimeError as exc:
+        raise ConfigError(f"init_from network does not match net_arch/n_quantiles/n_critics: "
+                          f"{str(exc).splitlines()[0]}", source=str(src_path)) from None
+    if getattr(src, "log_ent_coef", None) is not None and model.log_ent_coef is not None:
+        with torch.no_grad():
+            model.log_ent_coef.copy_(src.log_ent_coef)
+    info = {"init_from": cfg["init_from"]}
+    meta = src_path.parent / "meta.json"
+    if meta.exists():
+        m = json.loads(meta.read_text())
+        info.update(init_from_env_steps=m.get("env_steps"),
+                    init_from_wall_time_s=m.get("wall_time_s"))
+    return info
 
 
 def git_commit() -> str:
@@ -198,6 +229,9 @@ def train(cfg: dict, out: Path, resume: bool = False) -> Path:
         sys.stderr.write(f"resuming {cfg['name']} from {start} env steps\n")
     else:
         model = make_model(cfg, env, tb)
+    extra = {}
+    if "init_from" in cfg:  # a resumed run already holds the networks it started from
+        extra = {"init_from": cfg["init_from"]} if resume else init_from(model, cfg)
     total = cfg["total_env_steps"]
     t0 = time.time()
     model.learn(total_timesteps=total - start,
@@ -209,7 +243,7 @@ def train(cfg: dict, out: Path, resume: bool = False) -> Path:
     meta = {
         "name": cfg["name"], "algo": cfg["algo"], "config": cfg, "seed": cfg["seed"],
         "env_steps": steps, "gradient_steps": int(model._n_updates),
-        "wall_time_s": round(wall, 1), "git_commit": git_commit(),
+        "wall_time_s": round(wall, 1), "git_commit": git_commit(), **extra,
     }
     policy_export.export(model, out / "policy.safetensors", meta)
     (out / "meta.json").write_text(json.dumps(meta, indent=2, sort_keys=True))

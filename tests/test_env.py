@@ -135,3 +135,43 @@ def test_wall_time_budget_stops_training_early(tmp_path):
     assert train.main(["--config", str(path), "--out", str(out), "--no-ship"]) == 0
     meta = json.loads((out / "meta.json").read_text())
     assert 0 < meta["env_steps"] < 100_000 and 1.0 <= meta["wall_time_s"] < 30
+
+
+def test_init_from_starts_with_the_source_networks(tmp_path, capsys):
+    """init_from copies actor, critics and entropy coefficient; a mismatched network or a
+    missing file is one line naming the file or key (exit 2)."""
+    import yaml
+
+    from controller_node import train
+
+    cfg = yaml.safe_load((train.ROOT / "controller_node/config/train_tqc_hp.yaml").read_text())
+    cfg.update(n_envs=2, total_env_steps=800, gradient_steps=1, batch_size=32,
+               buffer_size=5000, learning_starts=100, net_arch=[16, 16], n_quantiles=5,
+               checkpoint_every=0, log_every=400, name="source")
+    src_cfg = tmp_path / "src.yaml"
+    src_cfg.write_text(yaml.safe_dump(cfg))
+    assert train.main(["--config", str(src_cfg), "--out", str(tmp_path / "src"), "--no-ship"]) == 0
+    # No gradient step in the fine-tuning run (learning_starts > budget): same actor.
+    cfg.update(name="tuned", init_from=str(tmp_path / "src" / "final_model.zip"),
+               learning_starts=10_000, env={**cfg["env"], "reward": "tqc-ea"})
+    tuned_cfg = tmp_path / "tuned.yaml"
+    tuned_cfg.write_text(yaml.safe_dump(cfg))
+    assert train.main(["--config", str(tuned_cfg), "--out", str(tmp_path / "tuned"),
+                       "--no-ship"]) == 0
+    obs = np.random.default_rng(0).uniform(-1, 1, (100, 20)).astype(np.float32)
+    src = MLPPolicy.load(tmp_path / "src" / "policy.safetensors")
+    tuned = MLPPolicy.load(tmp_path / "tuned" / "policy.safetensors")
+    np.testing.assert_array_equal(tuned(obs), src(obs))
+    assert tuned.metadata["init_from"] == cfg["init_from"]
+    capsys.readouterr()
+    cfg.update(net_arch=[8, 8])
+    tuned_cfg.write_text(yaml.safe_dump(cfg))
+    assert train.main(["--config", str(tuned_cfg), "--out", str(tmp_path / "bad"),
+                       "--no-ship"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "final_model.zip" in err and "net_arch" in err
+    cfg.update(net_arch=[16, 16], init_from=str(tmp_path / "missing.zip"))
+    tuned_cfg.write_text(yaml.safe_dump(cfg))
+    assert train.main(["--config", str(tuned_cfg), "--no-ship"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "init_from" in err
