@@ -32,7 +32,7 @@ _KEYS = {"name", "algo", "seed", "n_envs", "total_env_steps", "gradient_steps", 
          "learning_rate", "buffer_size", "learning_starts", "gamma", "tau", "net_arch",
          "torch_threads", "checkpoint_every", "log_every", "env"}
 _OPTIONAL = {"top_quantiles_to_drop_per_net", "n_quantiles", "n_critics", "ent_coef",
-             "action_noise_std", "max_wall_time_s", "init_from"}
+             "action_noise_std", "max_wall_time_s", "init_from", "learning_rate_final"}
 _ENV_KEYS = {"reward", "reward_scale", "start_distribution", "domain_randomization"}
 
 
@@ -48,7 +48,7 @@ def load_config(path: str) -> dict:
             c.fail(k, "must be a non-negative integer")
     for k in ("learning_rate", "gamma", "tau"):
         c.number(raw[k], k, positive=True)
-    for k in ("action_noise_std", "max_wall_time_s"):
+    for k in ("action_noise_std", "max_wall_time_s", "learning_rate_final"):
         if k in raw:
             c.number(raw[k], k, positive=True)
     if not isinstance(raw["net_arch"], list) or not all(isinstance(x, int) and x > 0
@@ -97,6 +97,16 @@ def git_commit() -> str:
         return "unknown"
 
 
+def learning_rate_schedule(cfg: dict):
+    """``learning_rate``, or with ``learning_rate_final`` a linear ramp from one to the
+    other over ``total_env_steps`` (SB3 passes the fraction of the budget remaining)."""
+    start = float(cfg["learning_rate"])
+    if "learning_rate_final" not in cfg:
+        return start
+    final = float(cfg["learning_rate_final"])
+    return lambda remaining: final + (start - final) * remaining
+
+
 def make_model(cfg: dict, env, tensorboard_dir: str | None):
     import torch
     from sb3_contrib import TQC
@@ -104,7 +114,7 @@ def make_model(cfg: dict, env, tensorboard_dir: str | None):
 
     torch.set_num_threads(max(1, cfg["torch_threads"]))
     common = dict(
-        learning_rate=cfg["learning_rate"], buffer_size=cfg["buffer_size"],
+        learning_rate=learning_rate_schedule(cfg), buffer_size=cfg["buffer_size"],
         learning_starts=cfg["learning_starts"], batch_size=cfg["batch_size"],
         tau=cfg["tau"], gamma=cfg["gamma"], train_freq=1, gradient_steps=cfg["gradient_steps"],
         policy_kwargs=dict(net_arch=list(cfg["net_arch"])), seed=cfg["seed"], verbose=0,

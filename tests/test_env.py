@@ -175,3 +175,12 @@ def test_init_from_starts_with_the_source_networks(tmp_path, capsys):
     assert train.main(["--config", str(tuned_cfg), "--no-ship"]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "init_from" in err
+
+
+def test_learning_rate_ramps_linearly_to_its_final_value():
+    from controller_node.train import learning_rate_schedule
+
+    assert learning_rate_schedule({"learning_rate": 5e-4}) == 5e-4
+    ramp = learning_rate_schedule({"learning_rate": 5e-4, "learning_rate_final": 5e-5})
+    assert ramp(1.0) == pytest.approx(5e-4) and ramp(0.0) == pytest.approx(5e-5)
+    assert ramp(0.5) == pytest.approx(2.75e-4)
