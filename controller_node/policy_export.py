@@ -3,7 +3,10 @@
 The deterministic action of an SB3 squashed-Gaussian actor (TQC, SAC) is
 ``tanh(mu(latent_pi(obs)))``; of TD3's actor ``tanh(Linear(...))`` as the last layer.
 Both are an MLP with ReLU hidden layers and a tanh output, which is all this module
-stores: ``layers.{i}.weight`` / ``layers.{i}.bias`` plus a JSON metadata string.
+stores: ``layers.{i}.weight`` / ``layers.{i}.bias`` plus a JSON metadata string. A
+policy trained behind SB3's ``VecNormalize`` also stores its frozen observation
+statistics ``obs_mean`` / ``obs_std`` (std = sqrt(var + ε)) and ``clip_obs``: the MLP
+then sees clip((obs − mean) / std, ±clip_obs), exactly what it saw in training.
 Loading never unpickles anything (safetensors holds only tensors and strings).
 """
 
@@ -38,13 +41,21 @@ def actor_layers(model) -> list[tuple[np.ndarray, np.ndarray]]:
              m.bias.detach().cpu().numpy().astype(np.float32)) for m in linears]
 
 
-def export(model, path: str | Path, metadata: dict) -> Path:
+def export(model, path: str | Path, metadata: dict, obs_normalizer=None) -> Path:
+    """Write the actor of ``model``; ``obs_normalizer`` is the training ``VecNormalize``
+    (its statistics as they are now), or None."""
     path = Path(path)
     tensors = {}
     for i, (w, b) in enumerate(actor_layers(model)):
         tensors[f"layers.{i}.weight"] = w
         tensors[f"layers.{i}.bias"] = b
     meta = {"format": FORMAT, "metadata": json.dumps(metadata, sort_keys=True)}
+    if obs_normalizer is not None:
+        rms = obs_normalizer.obs_rms
+        tensors["obs_mean"] = np.asarray(rms.mean, dtype=np.float64)
+        tensors["obs_std"] = np.sqrt(np.asarray(rms.var, dtype=np.float64)
+                                     + obs_normalizer.epsilon)
+        meta["clip_obs"] = repr(float(obs_normalizer.clip_obs))
     path.parent.mkdir(parents=True, exist_ok=True)
     save_file(tensors, str(path), metadata=meta)
     return path
@@ -54,10 +65,11 @@ class MLPPolicy:
     """A deterministic policy: obs (N, 20) -> action (N, 8) in [-1, 1], numpy only."""
 
     def __init__(self, layers: list[tuple[np.ndarray, np.ndarray]], metadata: dict | None = None,
-                 source: str = "<memory>"):
+                 source: str = "<memory>", obs_normalization: tuple | None = None):
         self.layers = [(w.astype(np.float64), b.astype(np.float64)) for w, b in layers]
         self.metadata = metadata or {}
         self.source = source
+        self.obs_normalization = obs_normalization  # (mean, std, clip) or None
         if self.layers[0][0].shape[1] != task.OBS_DIM:
             raise ConfigError(f"model expects {self.layers[0][0].shape[1]} observations, "
                               f"the task has {task.OBS_DIM}", source=source)
@@ -95,10 +107,28 @@ class MLPPolicy:
             i += 1
         if not layers:
             raise ConfigError("no layers in model file", source=str(path))
-        return cls(layers, json.loads(meta.get("metadata", "{}")), str(path))
+        norm = None
+        if "obs_mean" in tensors or "obs_std" in tensors:
+            mean, std = tensors.get("obs_mean"), tensors.get("obs_std")
+            try:
+                clip = float(meta.get("clip_obs", "nan"))
+            except ValueError:
+                clip = float("nan")
+            if (mean is None or std is None or mean.shape != (task.OBS_DIM,)
+                    or std.shape != (task.OBS_DIM,) or not np.all(np.isfinite(mean))
+                    or not np.all(std > 0) or not np.all(np.isfinite(std))
+                    or not (np.isfinite(clip) and clip > 0)):
+                raise ConfigError("observation normalisation (obs_mean, obs_std, clip_obs) "
+                                  "is incomplete or not finite and positive", source=str(path))
+            norm = (mean.astype(np.float64), std.astype(np.float64), clip)
+        return cls(layers, json.loads(meta.get("metadata", "{}")), str(path), norm)
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         h = np.atleast_2d(np.asarray(obs, dtype=np.float64))
+        if self.obs_normalization is not None:
+            mean, std, clip = self.obs_normalization
+            # float32, as VecNormalize hands the network its observations
+            h = np.clip((h - mean) / std, -clip, clip).astype(np.float32).astype(np.float64)
         for w, b in self.layers[:-1]:
             h = np.maximum(h @ w.T + b, 0.0)
         w, b = self.layers[-1]

@@ -7,6 +7,12 @@ Writes to ``runs/<name>/``: ``progress.csv`` (episode reward, losses per log
 interval), checkpoints (model + replay buffer, for ``--resume``), and at the end the
 weights-only export ``policy.safetensors`` with ``meta.json`` (config, seed, steps,
 wall time, git commit). A progress line with ETA goes to stderr.
+
+Optional config keys: ``max_wall_time_s`` (stop at the first step past it),
+``learning_rate_final`` (linear ramp), ``normalize_observations`` (SB3 VecNormalize on
+the observation; its frozen statistics travel in the exported policy), ``init_from``
+(start from another run's SB3 checkpoint). A weights-only snapshot of the actor is
+written at every checkpoint to ``snapshots/`` (``python -m evaluation.curve``).
 """
 
 from __future__ import annotations
@@ -28,11 +34,13 @@ from controller_node import policy_export
 from controller_node.env import AUVVecEnv, EnvConfig
 
 ROOT = Path(__file__).resolve().parent.parent
+NORMALIZER_FILE = "vecnormalize.pkl"  # VecNormalize statistics beside each checkpoint
 _KEYS = {"name", "algo", "seed", "n_envs", "total_env_steps", "gradient_steps", "batch_size",
          "learning_rate", "buffer_size", "learning_starts", "gamma", "tau", "net_arch",
          "torch_threads", "checkpoint_every", "log_every", "env"}
 _OPTIONAL = {"top_quantiles_to_drop_per_net", "n_quantiles", "n_critics", "ent_coef",
-             "action_noise_std", "max_wall_time_s", "init_from", "learning_rate_final"}
+             "action_noise_std", "max_wall_time_s", "init_from", "learning_rate_final",
+             "normalize_observations"}
 _ENV_KEYS = {"reward", "reward_scale", "start_distribution", "domain_randomization"}
 
 
@@ -55,6 +63,8 @@ def load_config(path: str) -> dict:
                                                         for x in raw["net_arch"]):
         c.fail("net_arch", "must be a list of positive layer widths")
     c.keys(raw["env"], "env", set(), _ENV_KEYS)
+    if not isinstance(raw.get("normalize_observations", False), bool):
+        c.fail("normalize_observations", "must be true or false")
     if "init_from" in raw:
         src = raw["init_from"]
         if not isinstance(src, str) or not (ROOT / src).is_file():
@@ -139,7 +149,7 @@ def make_model(cfg: dict, env, tensorboard_dir: str | None):
 
 
 def build_callback(cfg: dict, out: Path, total: int, start_steps: int,
-                   prior_wall_s: float = 0.0):
+                   prior_wall_s: float = 0.0, normalizer=None):
     from stable_baselines3.common.callbacks import BaseCallback
 
     class ProgressCSV(BaseCallback):
@@ -188,6 +198,8 @@ def build_callback(cfg: dict, out: Path, total: int, start_steps: int,
                 self.last_ckpt = steps
                 self.model.save(out / "checkpoint.zip")
                 self.model.save_replay_buffer(out / "replay_buffer.pkl")
+                if normalizer is not None:
+                    normalizer.save(out / NORMALIZER_FILE)
                 # Wall time summed over resumes, so that meta.json reports the whole run.
                 wall_s = round(prior_wall_s + time.time() - self.t0, 1)
                 (out / "checkpoint.json").write_text(json.dumps({
@@ -196,7 +208,7 @@ def build_callback(cfg: dict, out: Path, total: int, start_steps: int,
                 # grid (wall time to beat the PID) is measured from these.
                 policy_export.export(self.model, out / "snapshots" / f"policy_{steps}.safetensors",
                                      {"name": cfg["name"], "env_steps": steps,
-                                      "wall_time_s": wall_s})
+                                      "wall_time_s": wall_s}, normalizer)
             budget = cfg.get("max_wall_time_s")
             if budget and prior_wall_s + time.time() - self.t0 >= budget:
                 sys.stderr.write(f"[{cfg['name']}] wall-time budget {budget:.0f} s reached at "
@@ -218,6 +230,17 @@ def train(cfg: dict, out: Path, resume: bool = False) -> Path:
     env_cfg = EnvConfig(**cfg["env"])
     env = AUVVecEnv(cfg["n_envs"], env_cfg, seed=cfg["seed"])
     env.seed(cfg["seed"])
+    normalizer = None
+    if cfg.get("normalize_observations"):
+        from stable_baselines3.common.vec_env import VecNormalize
+
+        saved = out / NORMALIZER_FILE
+        if resume and saved.exists():
+            env = normalizer = VecNormalize.load(str(saved), env)
+        else:
+            # Running mean/std of the observation only; the reward stays the paper's.
+            env = normalizer = VecNormalize(env, norm_obs=True, norm_reward=False,
+                                            clip_obs=10.0, gamma=cfg["gamma"])
     try:
         import tensorboard  # noqa: F401
 
@@ -245,7 +268,7 @@ def train(cfg: dict, out: Path, resume: bool = False) -> Path:
     total = cfg["total_env_steps"]
     t0 = time.time()
     model.learn(total_timesteps=total - start,
-                callback=build_callback(cfg, out, total, start, prior_wall),
+                callback=build_callback(cfg, out, total, start, prior_wall, normalizer),
                 reset_num_timesteps=not resume)
     wall = prior_wall + time.time() - t0
     model.save(out / "final_model.zip")
@@ -255,7 +278,9 @@ def train(cfg: dict, out: Path, resume: bool = False) -> Path:
         "env_steps": steps, "gradient_steps": int(model._n_updates),
         "wall_time_s": round(wall, 1), "git_commit": git_commit(), **extra,
     }
-    policy_export.export(model, out / "policy.safetensors", meta)
+    if normalizer is not None:  # beside final_model.zip; NORMALIZER_FILE stays the checkpoint's
+        normalizer.save(out / f"final_{NORMALIZER_FILE}")
+    policy_export.export(model, out / "policy.safetensors", meta, normalizer)
     (out / "meta.json").write_text(json.dumps(meta, indent=2, sort_keys=True))
     return out
 
@@ -268,6 +293,12 @@ def export_checkpoint(cfg: dict, run_dir: Path) -> None:
 
     cls = {"tqc": TQC, "sac": SAC, "td3": TD3}[cfg["algo"]]
     model = cls.load(run_dir / "checkpoint.zip", device="cpu")
+    normalizer = None
+    if cfg.get("normalize_observations"):
+        from stable_baselines3.common.vec_env import VecNormalize
+
+        normalizer = VecNormalize.load(str(run_dir / NORMALIZER_FILE),
+                                       AUVVecEnv(1, EnvConfig(**cfg["env"])))
     steps = int(json.loads((run_dir / "checkpoint.json").read_text())["env_steps"])
     rows = list(csv.DictReader((run_dir / "progress.csv").open()))
     wall = max(float(r["wall_s"]) for r in rows if int(r["env_steps"]) <= steps)
@@ -280,7 +311,7 @@ def export_checkpoint(cfg: dict, run_dir: Path) -> None:
         "wall_time_s": round(wall, 1), "git_commit": git_commit(),
         "stopped_at_checkpoint": True,
     }
-    policy_export.export(model, run_dir / "policy.safetensors", meta)
+    policy_export.export(model, run_dir / "policy.safetensors", meta, normalizer)
     (run_dir / "meta.json").write_text(json.dumps(meta, indent=2, sort_keys=True))
 
 

@@ -184,3 +184,31 @@ def test_learning_rate_ramps_linearly_to_its_final_value():
     ramp = learning_rate_schedule({"learning_rate": 5e-4, "learning_rate_final": 5e-5})
     assert ramp(1.0) == pytest.approx(5e-4) and ramp(0.0) == pytest.approx(5e-5)
     assert ramp(0.5) == pytest.approx(2.75e-4)
+
+
+def test_observation_normalisation_travels_in_the_export(tmp_path):
+    """normalize_observations: the exported policy applies VecNormalize's frozen
+    statistics itself, equal to SB3's predict on normalised observations to 1e-5."""
+    import yaml
+    from sb3_contrib import TQC
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    from controller_node import train
+
+    cfg = yaml.safe_load((train.ROOT / "controller_node/config/train_tqc_hp.yaml").read_text())
+    cfg.update(n_envs=4, total_env_steps=2000, gradient_steps=1, batch_size=32,
+               buffer_size=5000, learning_starts=200, net_arch=[16, 16], n_quantiles=5,
+               checkpoint_every=1000, log_every=400, name="norm", normalize_observations=True)
+    path = tmp_path / "cfg.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    out = tmp_path / "run"
+    assert train.main(["--config", str(path), "--out", str(out), "--no-ship"]) == 0
+    model = TQC.load(out / "final_model.zip", device="cpu")
+    norm = VecNormalize.load(str(out / "final_vecnormalize.pkl"), AUVVecEnv(1, EnvConfig()))
+    policy = MLPPolicy.load(out / "policy.safetensors")
+    assert policy.obs_normalization is not None
+    obs = np.random.default_rng(2).uniform(-1, 1, (1000, 20)).astype(np.float32)
+    expected, _ = model.predict(norm.normalize_obs(obs), deterministic=True)
+    np.testing.assert_allclose(policy(obs), expected, atol=1e-5)
+    assert not np.allclose(policy(obs), model.predict(obs, deterministic=True)[0], atol=1e-3)
+    assert list((out / "snapshots").glob("*.safetensors"))
