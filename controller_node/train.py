@@ -73,14 +73,26 @@ def load_config(path: str) -> dict:
     return raw
 
 
-def init_from(model, cfg: dict) -> dict:
+def init_from(model, cfg: dict, normalizer=None) -> dict:
     """Start ``model`` from another run's networks (actor, critics, target critics and the
-    entropy coefficient); the optimisers and the replay buffer start fresh, because the
+    entropy coefficient) and, with ``normalize_observations``, its observation statistics
+    (saved beside the .zip); the optimisers and the replay buffer start fresh, because the
     reward may differ (TQC-EA fine-tuned from TQC-HP). Returns what meta.json records."""
     import torch
 
     cls = type(model)
     src_path = ROOT / cfg["init_from"]
+    stats = src_path.with_name(("final_" if src_path.name.startswith("final") else "")
+                               + NORMALIZER_FILE)
+    if (normalizer is not None) != stats.exists():
+        raise ConfigError(f"init_from: normalize_observations is "
+                          f"{normalizer is not None} here but the source run "
+                          f"{'has' if stats.exists() else 'has no'} {stats.name}",
+                          source=str(src_path))
+    if normalizer is not None:
+        from stable_baselines3.common.vec_env import VecNormalize
+
+        normalizer.obs_rms = VecNormalize.load(str(stats), normalizer.venv).obs_rms
     src = cls.load(src_path, device="cpu")
     try:
         model.policy.load_state_dict(src.policy.state_dict())
@@ -264,7 +276,8 @@ def train(cfg: dict, out: Path, resume: bool = False) -> Path:
         model = make_model(cfg, env, tb)
     extra = {}
     if "init_from" in cfg:  # a resumed run already holds the networks it started from
-        extra = {"init_from": cfg["init_from"]} if resume else init_from(model, cfg)
+        extra = ({"init_from": cfg["init_from"]} if resume
+                 else init_from(model, cfg, normalizer))
     total = cfg["total_env_steps"]
     t0 = time.time()
     model.learn(total_timesteps=total - start,

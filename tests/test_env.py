@@ -147,7 +147,7 @@ def test_init_from_starts_with_the_source_networks(tmp_path, capsys):
     cfg = yaml.safe_load((train.ROOT / "controller_node/config/train_tqc_hp.yaml").read_text())
     cfg.update(n_envs=2, total_env_steps=800, gradient_steps=1, batch_size=32,
                buffer_size=5000, learning_starts=100, net_arch=[16, 16], n_quantiles=5,
-               checkpoint_every=0, log_every=400, name="source")
+               checkpoint_every=0, log_every=400, name="source", normalize_observations=False)
     src_cfg = tmp_path / "src.yaml"
     src_cfg.write_text(yaml.safe_dump(cfg))
     assert train.main(["--config", str(src_cfg), "--out", str(tmp_path / "src"), "--no-ship"]) == 0
@@ -163,7 +163,29 @@ def test_init_from_starts_with_the_source_networks(tmp_path, capsys):
     tuned = MLPPolicy.load(tmp_path / "tuned" / "policy.safetensors")
     np.testing.assert_array_equal(tuned(obs), src(obs))
     assert tuned.metadata["init_from"] == cfg["init_from"]
+    # With observation normalisation the statistics carry over too (and keep running).
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    for name in ("src", "tuned"):
+        cfg.update(normalize_observations=True, name=name)
+        if name == "src":
+            cfg.pop("init_from")
+        else:
+            cfg["init_from"] = str(tmp_path / "nsrc" / "final_model.zip")
+        (tmp_path / "n.yaml").write_text(yaml.safe_dump(cfg))
+        assert train.main(["--config", str(tmp_path / "n.yaml"), "--out",
+                           str(tmp_path / f"n{name}"), "--no-ship"]) == 0
+    counts = [VecNormalize.load(str(tmp_path / f"n{name}" / "final_vecnormalize.pkl"),
+                                AUVVecEnv(1, EnvConfig())).obs_rms.count
+              for name in ("src", "tuned")]
+    assert counts[1] == pytest.approx(2 * counts[0], rel=0.01)
     capsys.readouterr()
+    cfg.update(normalize_observations=False)  # a normalised source into a raw-obs run
+    tuned_cfg.write_text(yaml.safe_dump(cfg))
+    assert train.main(["--config", str(tuned_cfg), "--out", str(tmp_path / "mix"),
+                       "--no-ship"]) == 2
+    assert "normalize_observations" in capsys.readouterr().err
+    cfg.update(init_from=str(tmp_path / "src" / "final_model.zip"))
     cfg.update(net_arch=[8, 8])
     tuned_cfg.write_text(yaml.safe_dump(cfg))
     assert train.main(["--config", str(tuned_cfg), "--out", str(tmp_path / "bad"),
