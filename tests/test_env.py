@@ -100,12 +100,14 @@ def test_training_checkpoints_and_resumes(tmp_path):
     # 2 envs x 800 steps: each run segment ends one 800-step episode per env (a CSV row).
     cfg.update(n_envs=2, total_env_steps=1600, gradient_steps=1, batch_size=32,
                buffer_size=5000, learning_starts=200, net_arch=[16, 16], n_quantiles=5,
-               checkpoint_every=800, log_every=400, name="resume-test")
+               checkpoint_every=800, log_every=400, name="resume-test",
+               normalize_observations=True)  # its statistics resume too
     path = tmp_path / "cfg.yaml"
     path.write_text(yaml.safe_dump(cfg))
     out = tmp_path / "run"
     assert train.main(["--config", str(path), "--out", str(out), "--no-ship"]) == 0
     first = json.loads((out / "checkpoint.json").read_text())
+    assert (out / "vecnormalize.pkl").exists()
     assert first["env_steps"] >= 800 and first["wall_time_s"] > 0
     assert train.main(["--config", str(path), "--out", str(out), "--no-ship", "--resume",
                        "--total-steps", "3200"]) == 0

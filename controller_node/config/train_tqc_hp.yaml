@@ -3,20 +3,17 @@ name: tqc-hp
 algo: tqc
 seed: 1
 n_envs: 16
-total_env_steps: 450000   # the learning-rate ramp's length: what ~1 h reaches beside one other run
-max_wall_time_s: 3540     # the 1-hour budget (#6): training stops at the first step past it
+total_env_steps: 400000   # the shipped run stopped at this checkpoint (models/tqc_hp/meta.json)
 gradient_steps: 4          # per batched env step of 16 envs: update-to-data ratio 0.25
 batch_size: 256
 learning_rate: 0.0005
-learning_rate_final: 0.00005   # linear ramp over total_env_steps
-normalize_observations: true  # VecNormalize (obs only); statistics exported with the policy
 buffer_size: 1000000
 learning_starts: 5000
 gamma: 0.98
 tau: 0.005
 net_arch: [256, 256]
 torch_threads: 1
-checkpoint_every: 40000
+checkpoint_every: 50000
 log_every: 10000
 top_quantiles_to_drop_per_net: 2
 n_quantiles: 25

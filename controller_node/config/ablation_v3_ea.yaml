@@ -1,0 +1,28 @@
+# Ablation: TQC-EA v3 = v2 + linear learning-rate ramp + observation normalisation (README, "Ablation").
+name: tqc-ea-v3
+algo: tqc
+seed: 1
+n_envs: 16
+total_env_steps: 450000   # the learning-rate ramp's length: what ~1 h reaches beside one other run
+max_wall_time_s: 3540     # the 1-hour budget (#6): training stops at the first step past it
+gradient_steps: 4          # per batched env step of 16 envs: update-to-data ratio 0.25
+batch_size: 256
+learning_rate: 0.0005
+learning_rate_final: 0.00005   # linear ramp over total_env_steps
+normalize_observations: true  # VecNormalize (obs only); statistics exported with the policy
+buffer_size: 1000000
+learning_starts: 5000
+gamma: 0.98
+tau: 0.005
+net_arch: [256, 256]
+torch_threads: 1
+checkpoint_every: 40000
+log_every: 10000
+top_quantiles_to_drop_per_net: 2
+n_quantiles: 25
+n_critics: 2
+env:
+  reward: tqc-ea
+  reward_scale: 0.1        # constant positive rescaling of eq. 5 (keeps Q values O(100))
+  start_distribution: wide
+  domain_randomization: false
