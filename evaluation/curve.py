@@ -7,6 +7,8 @@ each checkpoint (and ``RUN_DIR/policy.safetensors`` at the end). Each one flies 
 729 starts in-process (as ``make eval``); the table gives its env steps, wall time,
 Table II metrics and whether it beats the PID in RMSE z, RMSE θ and settling time (the
 TQC-HP target of issue #6) — the first row that does is the run's wall time to beat it.
+"return HP / EA" is the mean episode return of the paper's reward (eq. 5, Table I
+weights, × 0.1 as in training) on the grid, for the PID too: what TQC maximises.
 """
 
 from __future__ import annotations
@@ -19,16 +21,20 @@ from pathlib import Path
 from auvstack.cli import OneLineArgumentParser, run_main
 from auvstack.errors import ConfigError
 from auvstack.vehicle import load_vehicle
+from controller_node import task
 from controller_node.controllers import load_controller
 from controller_node.policy_export import MLPPolicy
-from evaluation.rollout import evaluate, paper_grid, rollout
+from evaluation.rollout import evaluate, paper_grid, paper_return, rollout
 from power_monitor.model import PowerModel
 
 
 def grid_summary(spec: str, vehicle, power: PowerModel) -> dict:
-    m = evaluate(rollout(load_controller(spec, vehicle), paper_grid(), vehicle), power)
+    traj = rollout(load_controller(spec, vehicle), paper_grid(), vehicle)
+    m = evaluate(traj, power)
     ts = m.settling_time_s[m.settled]
-    return {"rmse_x": float(m.rmse_x.mean()), "rmse_y": float(m.rmse_y.mean()),
+    return {"return_hp": float(paper_return(traj, task.TQC_HP).mean()),
+            "return_ea": float(paper_return(traj, task.TQC_EA).mean()),
+            "rmse_x": float(m.rmse_x.mean()), "rmse_y": float(m.rmse_y.mean()),
             "rmse_z": float(m.rmse_z.mean()), "rmse_theta": float(m.rmse_theta.mean()),
             "settling_time_s": float(ts.mean()) if len(ts) else float("nan"),
             "settled": int(m.settled.sum()), "mean_power_w": float(m.mean_power_w.mean())}
@@ -57,12 +63,13 @@ def table(run: Path) -> str:
                           "(train with controller_node.train)", source=str(run))
     pid = grid_summary("pid", vehicle, power)
     rows = ["| policy | env steps | wall (min) | RMSE x | RMSE y | RMSE z | RMSE θ | t_s (s) "
-            "| settled | power (W) | beats PID (z, θ, t_s) |", "|" + "---|" * 11]
+            "| settled | power (W) | return HP / EA | beats PID (z, θ, t_s) |", "|" + "---|" * 12]
 
     def row(label, steps, wall, s, mark):
         return (f"| {label} | {steps} | {wall} | {s['rmse_x']:.2f} | {s['rmse_y']:.2f} | "
                 f"{s['rmse_z']:.3f} | {s['rmse_theta']:.3f} | {s['settling_time_s']:.2f} | "
-                f"{s['settled']}/729 | {s['mean_power_w']:.0f} | {mark} |")
+                f"{s['settled']}/729 | {s['mean_power_w']:.0f} | "
+                f"{s['return_hp']:.0f} / {s['return_ea']:.0f} | {mark} |")
 
     rows.append(row("tuned PID", "–", "–", pid, "–"))
     for path in paths:

@@ -73,3 +73,14 @@ def evaluate(traj: Trajectories, power: PowerModel | None = None) -> metrics.Epi
     power = power or PowerModel(16.0)
     watts = power.watts(traj.pwm).sum(axis=-1)
     return metrics.episode_metrics(traj.pos_err, traj.att_err, watts)
+
+
+def paper_return(traj: Trajectories, weights: task.RewardWeights, scale: float = 0.1) -> np.ndarray:
+    """Per-episode return of the paper's reward (eqs. 5a-5e, ``task.reward``) for any
+    controller's trajectory: the objective TQC maximises, so a baseline can be scored on
+    it too. The action is the PWM command mapped back to [-1, 1]; a(t−1) = 0 at the start,
+    as in the training environment."""
+    action = task.pwm_to_action(traj.pwm)
+    prev = np.concatenate([np.zeros_like(action[:1]), action[:-1]])
+    r = task.reward(traj.pos_err[1:], traj.att_err[1:], action, prev, weights, scale)
+    return r.sum(axis=0)
