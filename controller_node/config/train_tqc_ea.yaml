@@ -1,15 +1,13 @@
-# TQC-EA: the paper's reward (Table I), our fast-CPU settings (README, "TQC").
+# TQC-EA (shipped): the paper's reward (Table I), our fast-CPU settings, "cover" starts, 1 h (README, "TQC").
 name: tqc-ea
 algo: tqc
 seed: 1
 n_envs: 16
-total_env_steps: 450000   # the learning-rate ramp's length: what ~1 h reaches beside one other run
+total_env_steps: 480000
 max_wall_time_s: 3540     # the 1-hour budget (#6): training stops at the first step past it
 gradient_steps: 4          # per batched env step of 16 envs: update-to-data ratio 0.25
 batch_size: 256
 learning_rate: 0.0005
-learning_rate_final: 0.00005   # linear ramp over total_env_steps
-normalize_observations: true  # VecNormalize (obs only); statistics exported with the policy
 buffer_size: 1000000
 learning_starts: 5000
 gamma: 0.98
@@ -24,5 +22,5 @@ n_critics: 2
 env:
   reward: tqc-ea
   reward_scale: 0.1        # constant positive rescaling of eq. 5 (keeps Q values O(100))
-  start_distribution: wide
+  start_distribution: cover      # task.sample_starts_cover: the grid's attitudes too
   domain_randomization: false
