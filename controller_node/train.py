@@ -328,15 +328,21 @@ def export_checkpoint(cfg: dict, run_dir: Path) -> None:
     (run_dir / "meta.json").write_text(json.dumps(meta, indent=2, sort_keys=True))
 
 
-def ship(run_dir: Path, models_dir: Path = ROOT / "models") -> Path:
-    """Copy a finished run's weights-only policy, metadata, config and curve into models/."""
+def ship(run_dir: Path, models_dir: Path = ROOT / "models", name: str | None = None) -> Path:
+    """Copy a finished run's weights-only policy, metadata, config and curve into models/;
+    ``name`` ships it as another policy (e.g. a fine-tuning stage as ``tqc-ea``), keeping
+    the run's own name in meta.json as ``run_name``."""
     import shutil
 
     meta = json.loads((run_dir / "meta.json").read_text())
+    if name and name != meta["name"]:
+        meta = {**meta, "run_name": meta["name"], "name": name,
+                "config": {**meta["config"], "name": name}}
     dest = models_dir / meta["name"].replace("-", "_")
     dest.mkdir(parents=True, exist_ok=True)
-    for f in ("policy.safetensors", "meta.json", "progress.csv"):
+    for f in ("policy.safetensors", "progress.csv"):
         shutil.copy2(run_dir / f, dest / f)
+    (dest / "meta.json").write_text(json.dumps(meta, indent=2, sort_keys=True))
     import yaml
 
     (dest / "config.yaml").write_text(yaml.safe_dump(meta["config"], sort_keys=False))

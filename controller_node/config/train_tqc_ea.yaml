@@ -1,10 +1,11 @@
-# TQC-EA (shipped): the paper's reward (Table I), our fast-CPU settings, "cover" starts, 1 h (README, "TQC").
+# TQC-EA stage 2 of 2 (make train-ea, shipped): stage 1 trained on for 45 min more from its final networks (README, "TQC").
 name: tqc-ea
 algo: tqc
 seed: 1
 n_envs: 16
 total_env_steps: 480000
-max_wall_time_s: 3540     # the 1-hour budget (#6): training stops at the first step past it
+max_wall_time_s: 2700     # 45 min on top of the source run's hour
+init_from: runs/tqc-ea-cover/final_model.zip   # stage 1: controller_node/config/train_tqc_ea_stage1.yaml
 gradient_steps: 4          # per batched env step of 16 envs: update-to-data ratio 0.25
 batch_size: 256
 learning_rate: 0.0005

@@ -9,10 +9,11 @@ env:
   start_distribution: cover
 gamma: 0.98
 gradient_steps: 4
+init_from: runs/tqc-ea-cover/final_model.zip
 learning_rate: 0.0005
 learning_starts: 5000
 log_every: 10000
-max_wall_time_s: 3540
+max_wall_time_s: 2700
 n_critics: 2
 n_envs: 16
 n_quantiles: 25

@@ -1,4 +1,4 @@
-# Ablation: TQC-EA v2 + 'cover' starts, 1-hour budget (README, "Ablation").
+# TQC-EA stage 1 of 2 (make train-ea): v2 settings on "cover" starts, 1-hour budget (README, "TQC").
 name: tqc-ea-cover
 algo: tqc
 seed: 1
