@@ -11,6 +11,21 @@ from controller_node.env import AUVEnv, AUVVecEnv, EnvConfig
 from controller_node.policy_export import MLPPolicy, export
 
 
+def tiny_training_config(path, **overrides) -> dict:
+    """The shipped TQC-HP config shrunk to a seconds-long run, with ``overrides``,
+    written as YAML to ``path``; returns the dict."""
+    import yaml
+
+    from controller_node import train
+
+    cfg = yaml.safe_load((train.ROOT / "controller_node/config/train_tqc_hp.yaml").read_text())
+    cfg.update(n_envs=2, gradient_steps=1, batch_size=32, buffer_size=5000,
+               net_arch=[16, 16], n_quantiles=5, log_every=400)
+    cfg.update(overrides)
+    path.write_text(yaml.safe_dump(cfg))
+    return cfg
+
+
 def test_env_checker_passes():
     check_env(AUVEnv(), skip_render_check=True)
 
@@ -92,18 +107,13 @@ def test_training_checkpoints_and_resumes(tmp_path):
     env-step count, the CSV log and the wall time carry over)."""
     import json
 
-    import yaml
-
     from controller_node import train
 
-    cfg = yaml.safe_load((train.ROOT / "controller_node/config/train_tqc_hp.yaml").read_text())
-    # 2 envs x 800 steps: each run segment ends one 800-step episode per env (a CSV row).
-    cfg.update(n_envs=2, total_env_steps=1600, gradient_steps=1, batch_size=32,
-               buffer_size=5000, learning_starts=200, net_arch=[16, 16], n_quantiles=5,
-               checkpoint_every=800, log_every=400, name="resume-test",
-               normalize_observations=True)  # its statistics resume too
     path = tmp_path / "cfg.yaml"
-    path.write_text(yaml.safe_dump(cfg))
+    # 2 envs x 800 steps: each run segment ends one 800-step episode per env (a CSV row).
+    tiny_training_config(path, total_env_steps=1600, learning_starts=200,
+                         checkpoint_every=800, name="resume-test",
+                         normalize_observations=True)  # its statistics resume too
     out = tmp_path / "run"
     assert train.main(["--config", str(path), "--out", str(out), "--no-ship"]) == 0
     first = json.loads((out / "checkpoint.json").read_text())
@@ -123,16 +133,11 @@ def test_training_checkpoints_and_resumes(tmp_path):
 def test_wall_time_budget_stops_training_early(tmp_path):
     import json
 
-    import yaml
-
     from controller_node import train
 
-    cfg = yaml.safe_load((train.ROOT / "controller_node/config/train_tqc_hp.yaml").read_text())
-    cfg.update(n_envs=2, total_env_steps=100_000, gradient_steps=1, batch_size=32,
-               buffer_size=5000, learning_starts=50, net_arch=[16, 16], n_quantiles=5,
-               checkpoint_every=0, log_every=400, name="budget-test", max_wall_time_s=1.0)
     path = tmp_path / "cfg.yaml"
-    path.write_text(yaml.safe_dump(cfg))
+    tiny_training_config(path, total_env_steps=100_000, learning_starts=50,
+                         checkpoint_every=0, name="budget-test", max_wall_time_s=1.0)
     out = tmp_path / "run"
     assert train.main(["--config", str(path), "--out", str(out), "--no-ship"]) == 0
     meta = json.loads((out / "meta.json").read_text())
@@ -146,12 +151,10 @@ def test_init_from_starts_with_the_source_networks(tmp_path, capsys):
 
     from controller_node import train
 
-    cfg = yaml.safe_load((train.ROOT / "controller_node/config/train_tqc_hp.yaml").read_text())
-    cfg.update(n_envs=2, total_env_steps=800, gradient_steps=1, batch_size=32,
-               buffer_size=5000, learning_starts=100, net_arch=[16, 16], n_quantiles=5,
-               checkpoint_every=0, log_every=400, name="source", normalize_observations=False)
     src_cfg = tmp_path / "src.yaml"
-    src_cfg.write_text(yaml.safe_dump(cfg))
+    cfg = tiny_training_config(src_cfg, total_env_steps=800, learning_starts=100,
+                               checkpoint_every=0, name="source",
+                               normalize_observations=False)
     assert train.main(["--config", str(src_cfg), "--out", str(tmp_path / "src"), "--no-ship"]) == 0
     # No gradient step in the fine-tuning run (learning_starts > budget): same actor.
     cfg.update(name="tuned", init_from=str(tmp_path / "src" / "final_model.zip"),
@@ -213,18 +216,14 @@ def test_learning_rate_ramps_linearly_to_its_final_value():
 def test_observation_normalisation_travels_in_the_export(tmp_path):
     """normalize_observations: the exported policy applies VecNormalize's frozen
     statistics itself, equal to SB3's predict on normalised observations to 1e-5."""
-    import yaml
     from sb3_contrib import TQC
     from stable_baselines3.common.vec_env import VecNormalize
 
     from controller_node import train
 
-    cfg = yaml.safe_load((train.ROOT / "controller_node/config/train_tqc_hp.yaml").read_text())
-    cfg.update(n_envs=4, total_env_steps=2000, gradient_steps=1, batch_size=32,
-               buffer_size=5000, learning_starts=200, net_arch=[16, 16], n_quantiles=5,
-               checkpoint_every=1000, log_every=400, name="norm", normalize_observations=True)
     path = tmp_path / "cfg.yaml"
-    path.write_text(yaml.safe_dump(cfg))
+    tiny_training_config(path, n_envs=4, total_env_steps=2000, learning_starts=200,
+                         checkpoint_every=1000, name="norm", normalize_observations=True)
     out = tmp_path / "run"
     assert train.main(["--config", str(path), "--out", str(out), "--no-ship"]) == 0
     model = TQC.load(out / "final_model.zip", device="cpu")
