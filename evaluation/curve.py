@@ -22,22 +22,22 @@ from auvstack.cli import OneLineArgumentParser, run_main
 from auvstack.errors import ConfigError
 from auvstack.vehicle import load_vehicle
 from controller_node import task
-from controller_node.controllers import load_controller
+from controller_node.controllers import PolicyController, load_controller
 from controller_node.policy_export import MLPPolicy
 from evaluation.rollout import evaluate, paper_grid, paper_return, rollout
 from power_monitor.model import PowerModel
 
 
-def grid_summary(spec: str, vehicle, power: PowerModel) -> dict:
-    traj = rollout(load_controller(spec, vehicle), paper_grid(), vehicle)
-    m = evaluate(traj, power)
-    ts = m.settling_time_s[m.settled]
-    return {"return_hp": float(paper_return(traj, task.TQC_HP).mean()),
-            "return_ea": float(paper_return(traj, task.TQC_EA).mean()),
-            "rmse_x": float(m.rmse_x.mean()), "rmse_y": float(m.rmse_y.mean()),
-            "rmse_z": float(m.rmse_z.mean()), "rmse_theta": float(m.rmse_theta.mean()),
-            "settling_time_s": float(ts.mean()) if len(ts) else float("nan"),
-            "settled": int(m.settled.sum()), "mean_power_w": float(m.mean_power_w.mean())}
+def grid_summary(controller, vehicle, power: PowerModel) -> dict:
+    """Means over the 729 grid episodes (``EpisodeMetrics.summary``: t_s over the settled
+    ones), the settled count and the paper's return under both weightings."""
+    traj = rollout(controller, paper_grid(), vehicle)
+    summary = evaluate(traj, power).summary()
+    out = {k: v[0] for k, v in summary.items() if isinstance(v, tuple)}
+    out["settled"] = summary["settled"]
+    out["return_hp"] = float(paper_return(traj, task.TQC_HP).mean())
+    out["return_ea"] = float(paper_return(traj, task.TQC_EA).mean())
+    return out
 
 
 def beats_pid(s: dict, pid: dict) -> bool:
@@ -61,7 +61,7 @@ def table(run: Path) -> str:
     if not paths:
         raise ConfigError("no snapshots/policy_*.safetensors or policy.safetensors "
                           "(train with controller_node.train)", source=str(run))
-    pid = grid_summary("pid", vehicle, power)
+    pid = grid_summary(load_controller("pid", vehicle), vehicle, power)
     rows = ["| policy | env steps | wall (min) | RMSE x | RMSE y | RMSE z | RMSE θ | t_s (s) "
             "| settled | power (W) | return HP / EA | beats PID (z, θ, t_s) |", "|" + "---|" * 12]
 
@@ -73,10 +73,11 @@ def table(run: Path) -> str:
 
     rows.append(row("tuned PID", "–", "–", pid, "–"))
     for path in paths:
-        meta = MLPPolicy.load(path).metadata or {}
+        policy = MLPPolicy.load(path)
+        meta = policy.metadata or {}
         if path.name == "policy.safetensors" and (run / "meta.json").exists():
             meta = json.loads((run / "meta.json").read_text())
-        s = grid_summary(str(path), vehicle, power)
+        s = grid_summary(PolicyController(policy, path.stem), vehicle, power)
         wall = meta.get("wall_time_s")
         rows.append(row(path.stem, meta.get("env_steps", "?"),
                         f"{wall / 60:.1f}" if wall is not None else "?", s,

@@ -22,3 +22,22 @@ def test_paper_return_sums_the_training_reward_by_hand():
     ea = paper_return(traj, task.TQC_EA, 0.1)[0]
     assert ea == pytest.approx(0.1 * (-4 * 0.5 - 1.7 * 0.3 - 0.8 * 8 - 0.3 * 8
                                       - 4 * 2.0 - 0.8 * 4 - 0.3 * 4))
+
+
+def test_curve_tables_a_run_against_the_pid(tmp_path):
+    """evaluation.curve: one row per snapshot plus the PID's, returns included; a path
+    that is not a run folder exits 2 with one line."""
+    import shutil
+    from pathlib import Path
+
+    from evaluation import curve
+
+    assert curve.main([str(tmp_path / "nowhere")]) == 2
+    run = tmp_path / "run"
+    (run / "snapshots").mkdir(parents=True)
+    shipped = Path(__file__).resolve().parent.parent / "models/tqc_hp/policy.safetensors"
+    shutil.copy2(shipped, run / "snapshots" / "policy_400000.safetensors")
+    lines = curve.table(run).splitlines()
+    assert len(lines) == 4 and lines[2].startswith("| tuned PID |")
+    assert lines[3].startswith("| policy_400000 | 400000 |") and "/729 |" in lines[3]
+    assert "-231 / -260" in lines[2]  # the PID on the paper's reward (README)
