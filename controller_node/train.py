@@ -11,8 +11,10 @@ wall time, git commit). A progress line with ETA goes to stderr.
 Optional config keys: ``max_wall_time_s`` (stop at the first step past it),
 ``learning_rate_final`` (linear ramp), ``normalize_observations`` (SB3 VecNormalize on
 the observation; its frozen statistics travel in the exported policy), ``init_from``
-(start from another run's SB3 checkpoint). A weights-only snapshot of the actor is
-written at every checkpoint to ``snapshots/`` (``python -m evaluation.curve``).
+(start from another run's SB3 checkpoint), ``demonstrations`` (seed TQC with the tuned
+PID's flights: :mod:`controller_node.demonstrations`; its wall time is the run's). A
+weights-only snapshot of the actor is written at every checkpoint to ``snapshots/``
+(``python -m evaluation.curve``).
 """
 
 from __future__ import annotations
@@ -40,7 +42,7 @@ _KEYS = {"name", "algo", "seed", "n_envs", "total_env_steps", "gradient_steps", 
          "torch_threads", "checkpoint_every", "log_every", "env"}
 _OPTIONAL = {"top_quantiles_to_drop_per_net", "n_quantiles", "n_critics", "ent_coef",
              "action_noise_std", "max_wall_time_s", "init_from", "learning_rate_final",
-             "normalize_observations"}
+             "normalize_observations", "demonstrations"}
 _ENV_KEYS = {"reward", "reward_scale", "start_distribution", "domain_randomization"}
 
 
@@ -70,6 +72,13 @@ def load_config(path: str) -> dict:
         if not isinstance(src, str) or not (ROOT / src).is_file():
             c.fail("init_from", f"must name an SB3 checkpoint .zip (relative to the repository "
                                 f"root) that exists, got {src!r}")
+    if "demonstrations" in raw:
+        from controller_node.demonstrations import DemoConfig
+
+        if raw["algo"] == "td3" or raw.get("normalize_observations") or "init_from" in raw:
+            c.fail("demonstrations", "works with algo tqc or sac, without "
+                                     "normalize_observations and without init_from")
+        DemoConfig.from_config(raw["demonstrations"], c)  # validates; stays a dict for meta
     return raw
 
 
@@ -278,10 +287,27 @@ def train(cfg: dict, out: Path, resume: bool = False) -> Path:
     if "init_from" in cfg:  # a resumed run already holds the networks it started from
         extra = ({"init_from": cfg["init_from"]} if resume
                  else init_from(model, cfg, normalizer))
-    total = cfg["total_env_steps"]
     t0 = time.time()
+    if "demonstrations" in cfg:
+        from controller_node import demonstrations
+
+        demo_cfg = demonstrations.DemoConfig(**cfg["demonstrations"])
+        pairs_file = out / "demonstrations.npz"
+        if resume:  # the replay buffer already holds them; the regulariser needs the pairs
+            demos = demonstrations.load_pairs(pairs_file)
+        else:
+            def log(msg):
+                sys.stderr.write(f"[{cfg['name']}] {msg}\n")
+
+            demos, extra["demonstrations"] = demonstrations.seed_actor(
+                model, env_cfg, demo_cfg, cfg["seed"], log)
+            demonstrations.save(demos, pairs_file)
+            extra["demonstrations"]["wall_time_s"] = round(time.time() - t0, 1)
+        demonstrations.regularise_actor(model, demos, demo_cfg, cfg["seed"])
+    total = cfg["total_env_steps"]
     model.learn(total_timesteps=total - start,
-                callback=build_callback(cfg, out, total, start, prior_wall, normalizer),
+                callback=build_callback(cfg, out, total, start,
+                                        prior_wall + time.time() - t0, normalizer),
                 reset_num_timesteps=not resume)
     wall = prior_wall + time.time() - t0
     model.save(out / "final_model.zip")

@@ -1,0 +1,156 @@
+"""PID-seeded TQC (controller_node.demonstrations): data, cloning, the regularised actor."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from auvstack.config import Checker
+from auvstack.errors import ConfigError
+from controller_node import demonstrations as dm
+from controller_node import task, train
+from controller_node.env import EnvConfig
+from tests.test_env import tiny_training_config
+
+SHORT = EnvConfig(reward="tqc-hp", reward_scale=0.1, start_distribution="wide",
+                  episode_steps=40)
+DEMO_BLOCK = {"episodes_per_env": 1, "dagger_iterations": 1, "bc_steps": 20,
+              "bc_log_std": -2.0, "actor_frozen_env_steps": 100, "bc_weight": 2.0,
+              "bc_weight_until_env_steps": 300}
+
+
+def test_pid_demonstrations_are_the_environments_own_transitions():
+    d = dm.collect(SHORT, 3, 2, seed=5)
+    assert d.obs.shape == (80, 3, task.OBS_DIM) and d.action.shape == (80, 3, task.ACT_DIM)
+    np.testing.assert_array_equal(d.action, d.expert_action)  # the PID flew
+    assert np.all(np.abs(d.obs) <= 1) and np.all(np.abs(d.action) <= 1)
+    # Truncation at each episode's last step, and the next observation chains on.
+    assert d.truncated[:, 0].tolist() == ([False] * 39 + [True]) * 2
+    np.testing.assert_array_equal(d.next_obs[:38], d.obs[1:39])
+    # The previous-action entries of the observation are the action flown one step before.
+    np.testing.assert_allclose(d.obs[1:40, :, 12:], d.action[:39], atol=1e-6)
+    # The reward is eq. 5 on the state after the action (here: the action-change term
+    # of step 1 against step 0 recomputed by hand).
+    hand = -1.0 * np.abs(d.action[1] - d.action[0]).sum(-1) * 0.1
+    e_p = d.next_obs[1, :, :3] * task.POSITION_SCALE
+    e_th = d.next_obs[1, :, 3:6] * np.pi
+    pose = 0.1 * (-4 * np.abs(e_p[:, 0]) - 4 * np.abs(e_p[:, 1]) - 3 * np.abs(e_p[:, 2])
+                  - 1.8 * np.linalg.norm(e_th, axis=-1))
+    np.testing.assert_allclose(d.reward[1], pose + hand, rtol=1e-4, atol=1e-5)
+    assert d.episode_returns().shape == (6,)
+    np.testing.assert_allclose(d.episode_returns().sum(), d.reward.sum(), rtol=1e-5)
+
+
+def test_dagger_flights_fly_the_learner_and_keep_the_pids_labels():
+    def learner(obs):
+        return np.zeros((len(obs), task.ACT_DIM), np.float32)
+
+    d = dm.collect(SHORT, 2, 1, seed=5, learner=learner)
+    assert np.all(d.action == 0)  # the learner flew (and the vehicle floats up)
+    assert np.abs(d.expert_action).max() > 0.1  # the PID still says what it would do
+    np.testing.assert_array_equal(d.pairs()[1], d.expert_action.reshape(-1, task.ACT_DIM))
+
+
+def test_behaviour_cloning_fits_the_pid_and_fills_the_replay_buffer(tmp_path):
+    from stable_baselines3.common.buffers import ReplayBuffer
+
+    from controller_node.env import AUVVecEnv
+
+    cfg = tiny_training_config(tmp_path / "c.yaml", net_arch=[32, 32])
+    env = AUVVecEnv(2, SHORT, seed=1)
+    model = train.make_model(train.load_config(str(tmp_path / "c.yaml")), env, None)
+    demos = dm.collect(SHORT, 2, 2, seed=3)
+    obs, act = demos.pairs()
+    before = _clone_mse(model, obs, act)
+    demo_cfg = dm.DemoConfig(**{**DEMO_BLOCK, "bc_steps": 300})
+    after = dm.behaviour_clone(model.actor, demos, demo_cfg, seed=0)
+    assert after < 0.5 * before, (before, after)
+    assert cfg["n_envs"] == 2
+    buf = ReplayBuffer(1000, env.observation_space, env.action_space, n_envs=2)
+    dm.fill_replay_buffer(buf, demos)
+    assert buf.pos == 80 and buf.timeouts[:80, 0].sum() == 2
+    np.testing.assert_array_equal(buf.actions[:80], demos.action)
+
+
+def _clone_mse(model, obs, act) -> float:
+    import torch as th
+
+    with th.no_grad():
+        mean, _, _ = model.actor.get_action_dist_params(th.as_tensor(obs))
+        return float(th.mean((th.tanh(mean) - th.as_tensor(act)) ** 2))
+
+
+def test_regularised_optimizer_freezes_then_pulls_towards_the_demonstrations():
+    import torch as th
+
+    cfg = dm.DemoConfig(**DEMO_BLOCK)
+    assert cfg.weight(100) == pytest.approx(2.0) and cfg.weight(200) == pytest.approx(1.0)
+    assert cfg.weight(300) == 0.0 and cfg.weight(10_000) == 0.0
+
+    class Actor(th.nn.Module):  # the two methods of an SB3 actor that the module uses
+        def __init__(self):
+            super().__init__()
+            self.mu = th.nn.Linear(task.OBS_DIM, task.ACT_DIM)
+
+        def get_action_dist_params(self, obs):
+            return self.mu(obs), th.zeros(len(obs), task.ACT_DIM), {}
+
+    actor = Actor()
+    demos = dm.collect(SHORT, 2, 1, seed=3)
+    clock = {"t": 0}
+    opt = dm.DemoRegularisedOptimizer(th.optim.SGD(actor.parameters(), lr=0.1), actor,
+                                      demos, cfg, lambda: clock["t"], seed=0)
+    w0 = actor.mu.weight.detach().clone()
+    opt.zero_grad()
+    opt.step()  # frozen: no update even with the regulariser's weight ahead
+    assert th.equal(actor.mu.weight, w0)
+    clock["t"] = 150
+    obs, act = (th.as_tensor(x) for x in demos.pairs())
+
+    def clone_mse():
+        with th.no_grad():
+            return float(th.mean((th.tanh(actor.mu(obs)) - act) ** 2))
+
+    loss_before = clone_mse()
+    for _ in range(50):
+        opt.zero_grad()  # no RL loss: the step is the regulariser's gradient alone
+        opt.step()
+    assert clone_mse() < 0.5 * loss_before
+    assert opt.param_groups is opt.inner.param_groups
+    assert opt.state_dict() == opt.inner.state_dict()
+
+
+@pytest.mark.parametrize("block, key", [
+    ({**DEMO_BLOCK, "episodes_per_env": 0}, "demonstrations.episodes_per_env"),
+    ({**DEMO_BLOCK, "bc_weight": -1}, "demonstrations.bc_weight"),
+    ({**DEMO_BLOCK, "bc_steps": 2.5}, "demonstrations.bc_steps"),
+    ({k: v for k, v in DEMO_BLOCK.items() if k != "bc_log_std"}, "bc_log_std"),
+    ({**DEMO_BLOCK, "typo": 1}, "typo"),
+])
+def test_bad_demonstrations_block_names_the_key(block, key):
+    with pytest.raises(ConfigError, match=key):
+        dm.DemoConfig.from_config(block, Checker("x.yaml"))
+
+
+def test_seeded_training_runs_records_and_resumes(tmp_path, capsys):
+    path = tmp_path / "seeded.yaml"
+    tiny_training_config(path, total_env_steps=400, learning_starts=0, checkpoint_every=200,
+                         ent_coef="auto_0.01", demonstrations=DEMO_BLOCK)
+    out = tmp_path / "run"
+    assert train.main(["--config", str(path), "--out", str(out), "--no-ship"]) == 0
+    meta = json.loads((out / "meta.json").read_text())
+    seeded = meta["demonstrations"]
+    assert seeded["transitions"] == 2 * 2 * 800  # PID + one DAgger flight set, 2 envs
+    assert len(seeded["dagger"]) == 2 and seeded["wall_time_s"] <= meta["wall_time_s"]
+    assert (out / "demonstrations.npz").exists()
+    assert "DAgger 1" in capsys.readouterr().err
+    assert train.main(["--config", str(path), "--out", str(out), "--no-ship", "--resume",
+                       "--total-steps", "600"]) == 0
+    assert json.loads((out / "meta.json").read_text())["env_steps"] >= 600
+    # TD3 has no stochastic actor to clone into.
+    bad = tmp_path / "bad.yaml"
+    tiny_training_config(bad, algo="td3", demonstrations=DEMO_BLOCK)
+    assert train.main(["--config", str(bad), "--no-ship"]) == 2
+    assert "demonstrations" in capsys.readouterr().err
