@@ -23,7 +23,10 @@ training budget (their wall time is counted in meta.json):
    the critics first learn the value of the cloned policy from its own data; after
    that every actor step adds ``w(t) · ‖tanh(μ(s_d)) − a_d‖²`` on a batch of
    demonstrations, with w falling linearly from ``bc_weight`` to 0 at
-   ``bc_weight_until_env_steps``. From then on it is plain TQC.
+   ``bc_weight_until_env_steps``. From then on it is plain TQC. The actor's learning
+   rate can be a fraction ``actor_learning_rate_scale`` of the critics' (measured: at
+   the critics' 3e-4 with ``bc_weight`` 2 the actor left the clone within 20 k env
+   steps of being released and the policy fell from the clone's return to 4× worse).
 
 The policy still maps the 20-dim observation to the 8 PWMs with no model of the
 thruster layout; what it knows of the layout it learned from the PID's flights.
@@ -42,7 +45,7 @@ from controller_node.env import AUVBatch, EnvConfig
 
 _REQUIRED = {"episodes_per_env", "dagger_iterations", "bc_steps", "bc_log_std",
              "actor_frozen_env_steps", "bc_weight", "bc_weight_until_env_steps"}
-_OPTIONAL = {"bc_learning_rate", "bc_batch_size", "seed_offset"}
+_OPTIONAL = {"bc_learning_rate", "bc_batch_size", "seed_offset", "actor_learning_rate_scale"}
 
 
 @dataclass(frozen=True)
@@ -55,6 +58,7 @@ class DemoConfig:
     bc_weight: float
     bc_weight_until_env_steps: int
     bc_learning_rate: float = 1e-3
+    actor_learning_rate_scale: float = 1.0  # the actor's TQC learning rate × this
     bc_batch_size: int = 256
     seed_offset: int = 1000  # the demonstrations' starts differ from the training envs'
 
@@ -74,9 +78,9 @@ class DemoConfig:
         floats = {"bc_log_std": checker.number(raw["bc_log_std"], "demonstrations.bc_log_std"),
                   "bc_weight": checker.number(raw["bc_weight"], "demonstrations.bc_weight",
                                               nonneg=True)}
-        if "bc_learning_rate" in raw:
-            floats["bc_learning_rate"] = checker.number(
-                raw["bc_learning_rate"], "demonstrations.bc_learning_rate", positive=True)
+        for k in ("bc_learning_rate", "actor_learning_rate_scale"):
+            if k in raw:
+                floats[k] = checker.number(raw[k], f"demonstrations.{k}", positive=True)
         return cls(**ints, **floats)
 
     def weight(self, env_steps: int) -> float:
@@ -196,7 +200,8 @@ class DemoRegularisedOptimizer:
 
     SB3's TQC calls ``zero_grad()``, back-propagates its actor loss, then ``step()``;
     ``step()`` here skips the update while the actor is frozen, and otherwise adds the
-    gradient of ``w(t) · ‖tanh(μ(s_d)) − a_d‖²`` before the wrapped optimizer steps.
+    gradient of ``w(t) · ‖tanh(μ(s_d)) − a_d‖²`` and steps the wrapped optimizer at
+    ``actor_learning_rate_scale`` times the learning rate SB3's schedule set.
     Everything else (``param_groups`` for the learning-rate schedule, ``state_dict`` for
     checkpoints) is the wrapped optimizer's."""
 
@@ -234,7 +239,15 @@ class DemoRegularisedOptimizer:
         if w > 0:
             idx = th.as_tensor(self.rng.integers(0, len(self.obs), self.cfg.bc_batch_size))
             (w * _bc_loss(self.actor, self.obs[idx], self.act[idx], None)).backward()
-        return self.inner.step(closure)
+        scale = self.cfg.actor_learning_rate_scale
+        lrs = [g["lr"] for g in self.inner.param_groups]
+        for g in self.inner.param_groups:
+            g["lr"] *= scale
+        try:
+            return self.inner.step(closure)
+        finally:  # SB3's schedule owns the learning rate between steps
+            for g, lr in zip(self.inner.param_groups, lrs, strict=True):
+                g["lr"] = lr
 
 
 def seed_actor(model, env_config: EnvConfig, cfg: DemoConfig, seed: int,

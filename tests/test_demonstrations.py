@@ -154,3 +154,24 @@ def test_seeded_training_runs_records_and_resumes(tmp_path, capsys):
     tiny_training_config(bad, algo="td3", demonstrations=DEMO_BLOCK)
     assert train.main(["--config", str(bad), "--no-ship"]) == 2
     assert "demonstrations" in capsys.readouterr().err
+
+
+def test_actor_learning_rate_scale_shrinks_the_step_and_leaves_the_schedule_alone():
+    import torch as th
+
+    def one_step(scale):
+        th.manual_seed(0)
+        lin = th.nn.Linear(3, 1)
+        w0 = lin.weight.detach().clone()
+        cfg = dm.DemoConfig(**{**DEMO_BLOCK, "actor_frozen_env_steps": 0, "bc_weight": 0.0,
+                               "actor_learning_rate_scale": scale})
+        demos = dm.collect(SHORT, 1, 1, seed=0)
+        opt = dm.DemoRegularisedOptimizer(th.optim.SGD(lin.parameters(), lr=0.1), lin,
+                                          demos, cfg, lambda: 10, seed=0)
+        opt.zero_grad()
+        lin(th.ones(1, 3)).sum().backward()
+        opt.step()
+        assert opt.param_groups[0]["lr"] == 0.1  # restored for SB3's schedule
+        return (lin.weight.detach() - w0).abs().sum().item()
+
+    assert one_step(0.25) == pytest.approx(0.25 * one_step(1.0))
