@@ -42,7 +42,7 @@ _KEYS = {"name", "algo", "seed", "n_envs", "total_env_steps", "gradient_steps", 
          "torch_threads", "checkpoint_every", "log_every", "env"}
 _OPTIONAL = {"top_quantiles_to_drop_per_net", "n_quantiles", "n_critics", "ent_coef",
              "action_noise_std", "max_wall_time_s", "init_from", "learning_rate_final",
-             "normalize_observations", "demonstrations"}
+             "normalize_observations", "demonstrations", "n_steps"}
 _ENV_KEYS = {"reward", "reward_scale", "start_distribution", "domain_randomization"}
 
 
@@ -52,6 +52,9 @@ def load_config(path: str) -> dict:
     c.keys(raw, "", _KEYS, _OPTIONAL)
     if raw["algo"] not in ("tqc", "sac", "td3"):
         c.fail("algo", "must be tqc, sac or td3")
+    if "n_steps" in raw and (isinstance(raw["n_steps"], bool) or not isinstance(raw["n_steps"], int)
+                             or raw["n_steps"] < 1):
+        c.fail("n_steps", f"must be a positive integer (1 = one-step TD), got {raw['n_steps']!r}")
     for k in ("seed", "n_envs", "total_env_steps", "gradient_steps", "batch_size",
               "buffer_size", "learning_starts", "torch_threads", "checkpoint_every", "log_every"):
         if not isinstance(raw[k], int) or raw[k] < 0:
@@ -148,6 +151,7 @@ def make_model(cfg: dict, env, tensorboard_dir: str | None):
         learning_rate=learning_rate_schedule(cfg), buffer_size=cfg["buffer_size"],
         learning_starts=cfg["learning_starts"], batch_size=cfg["batch_size"],
         tau=cfg["tau"], gamma=cfg["gamma"], train_freq=1, gradient_steps=cfg["gradient_steps"],
+        n_steps=cfg.get("n_steps", 1),  # n-step TD targets (SB3's NStepReplayBuffer)
         policy_kwargs=dict(net_arch=list(cfg["net_arch"])), seed=cfg["seed"], verbose=0,
         tensorboard_log=tensorboard_dir, device="cpu",
     )

@@ -235,3 +235,21 @@ def test_observation_normalisation_travels_in_the_export(tmp_path):
     np.testing.assert_allclose(policy(obs), expected, atol=1e-5)
     assert not np.allclose(policy(obs), model.predict(obs, deterministic=True)[0], atol=1e-3)
     assert list((out / "snapshots").glob("*.safetensors"))
+
+
+def test_n_step_returns_train_and_a_bad_value_is_one_line(tmp_path, capsys):
+    from stable_baselines3.common.buffers import NStepReplayBuffer
+
+    from controller_node import train
+
+    path = tmp_path / "n.yaml"
+    tiny_training_config(path, total_env_steps=300, learning_starts=100, n_steps=3)
+    cfg = train.load_config(str(path))
+    model = train.make_model(cfg, AUVVecEnv(cfg["n_envs"], EnvConfig(**cfg["env"])), None)
+    assert isinstance(model.replay_buffer, NStepReplayBuffer)
+    assert model.replay_buffer.n_steps == 3
+    assert train.main(["--config", str(path), "--out", str(tmp_path / "run"), "--no-ship"]) == 0
+    tiny_training_config(path, n_steps=0)
+    assert train.main(["--config", str(path), "--no-ship"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "n_steps" in err[0]
