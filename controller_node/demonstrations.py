@@ -28,24 +28,32 @@ training budget (their wall time is counted in meta.json):
    the critics' 3e-4 with ``bc_weight`` 2 the actor left the clone within 20 k env
    steps of being released and the policy fell from the clone's return to 4× worse).
 
+The demonstrator is the tuned PID, or with ``demonstrator_twist_limit_scale`` the tuned
+PID with its commanded-twist limit ν_max scaled (``demonstrator``; a slower, cheaper
+PID: ``tools/pid_speed_limit.py``).
+
 The policy still maps the 20-dim observation to the 8 PWMs with no model of the
 thruster layout; what it knows of the layout it learned from the PID's flights.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
 
 from auvstack.config import Checker
+from auvstack.vehicle import load_vehicle
 from controller_node import task
 from controller_node.controllers import PIDController
 from controller_node.env import AUVBatch, EnvConfig
+from controller_node.pid import PIDGains
 
 _REQUIRED = {"episodes_per_env", "dagger_iterations", "bc_steps", "bc_log_std",
              "actor_frozen_env_steps", "bc_weight", "bc_weight_until_env_steps"}
-_OPTIONAL = {"bc_learning_rate", "bc_batch_size", "seed_offset", "actor_learning_rate_scale"}
+_OPTIONAL = {"bc_learning_rate", "bc_batch_size", "seed_offset", "actor_learning_rate_scale",
+             "demonstrator_twist_limit_scale"}
 
 
 @dataclass(frozen=True)
@@ -59,6 +67,7 @@ class DemoConfig:
     bc_weight_until_env_steps: int
     bc_learning_rate: float = 1e-3
     actor_learning_rate_scale: float = 1.0  # the actor's TQC learning rate × this
+    demonstrator_twist_limit_scale: float = 1.0  # the PID's ν_max × this (a slower PID)
     bc_batch_size: int = 256
     seed_offset: int = 1000  # the demonstrations' starts differ from the training envs'
 
@@ -78,7 +87,8 @@ class DemoConfig:
         floats = {"bc_log_std": checker.number(raw["bc_log_std"], "demonstrations.bc_log_std"),
                   "bc_weight": checker.number(raw["bc_weight"], "demonstrations.bc_weight",
                                               nonneg=True)}
-        for k in ("bc_learning_rate", "actor_learning_rate_scale"):
+        for k in ("bc_learning_rate", "actor_learning_rate_scale",
+                  "demonstrator_twist_limit_scale"):
             if k in raw:
                 floats[k] = checker.number(raw[k], f"demonstrations.{k}", positive=True)
         return cls(**ints, **floats)
@@ -118,6 +128,16 @@ class Demonstrations:
         return Demonstrations(*(np.concatenate([getattr(p, f) for p in parts]) for f in
                                 ("obs", "next_obs", "action", "expert_action", "reward",
                                  "truncated")))
+
+
+def demonstrator(vehicle, twist_limit_scale: float = 1.0) -> PIDController:
+    """The tuned PID, its outer-loop output limit ν_max × ``twist_limit_scale``."""
+    controller = PIDController(vehicle)
+    g = controller.pid.gains
+    controller.pid.gains = PIDGains(
+        dataclasses.replace(g.outer, output_limit=g.outer.output_limit * twist_limit_scale),
+        g.inner)
+    return controller
 
 
 def collect(env_config: EnvConfig, n_envs: int, episodes_per_env: int, seed: int,
@@ -265,7 +285,12 @@ def seed_actor(model, env_config: EnvConfig, cfg: DemoConfig, seed: int,
             mean, _, _ = model.actor.get_action_dist_params(th.as_tensor(obs))
             return th.tanh(mean).numpy()
 
-    parts = [collect(env_config, n_envs, cfg.episodes_per_env, base)]
+    vehicle = load_vehicle(env_config.vehicle)
+
+    def pid():
+        return demonstrator(vehicle, cfg.demonstrator_twist_limit_scale)
+
+    parts = [collect(env_config, n_envs, cfg.episodes_per_env, base, controller=pid())]
     info = {"pid_return_mean": float(parts[0].episode_returns().mean()), "dagger": []}
     log(f"PID demonstrations: {parts[0].obs.shape[0] * n_envs} steps, "
         f"return {info['pid_return_mean']:.1f}")
@@ -274,7 +299,7 @@ def seed_actor(model, env_config: EnvConfig, cfg: DemoConfig, seed: int,
         row = {"iteration": it, "bc_mse": mse}
         if it < cfg.dagger_iterations:
             parts.append(collect(env_config, n_envs, cfg.episodes_per_env, base + 100 + it,
-                                 learner=learner))
+                                 learner=learner, controller=pid()))
             row["learner_return_mean"] = float(parts[-1].episode_returns().mean())
         info["dagger"].append(row)
         log(f"DAgger {it}: action MSE {mse:.5f}"

@@ -11,12 +11,10 @@ Fossen 2021 eq. 6.63) and the T200's electrical power faster than its thrust.
 
 from __future__ import annotations
 
-import dataclasses
 import sys
 
 from auvstack.vehicle import load_vehicle
-from controller_node.controllers import PIDController
-from controller_node.pid import PIDGains
+from controller_node.demonstrations import demonstrator
 from evaluation.rollout import evaluate, paper_grid, rollout
 from power_monitor.model import PowerModel
 
@@ -31,11 +29,8 @@ def main(scales: list[float]) -> int:
           "| power vs tuned |")
     print("|---|---|---|---|---|---|---|---|---|")
     for scale in [1.0] + [s for s in scales if s != 1.0]:
-        controller = PIDController(vehicle)
-        g = controller.pid.gains
-        outer = dataclasses.replace(g.outer, output_limit=g.outer.output_limit * scale)
-        controller.pid.gains = PIDGains(outer, g.inner)
-        s = evaluate(rollout(controller, paper_grid(), vehicle), power).summary()
+        s = evaluate(rollout(demonstrator(vehicle, scale), paper_grid(), vehicle),
+                     power).summary()
         base_power = base_power or s["mean_power_w"][0]
         cells = " | ".join(f"{s[f][0]:.3f}" if f != "mean_power_w" else f"{s[f][0]:.0f}"
                            for f in FIELDS)
