@@ -175,3 +175,17 @@ def test_actor_learning_rate_scale_shrinks_the_step_and_leaves_the_schedule_alon
         return (lin.weight.detach() - w0).abs().sum().item()
 
     assert one_step(0.25) == pytest.approx(0.25 * one_step(1.0))
+
+
+def test_slower_demonstrator_scales_only_the_commanded_twist_limit():
+    from auvstack.vehicle import load_vehicle
+
+    vehicle = load_vehicle("mola")
+    tuned = dm.demonstrator(vehicle).pid.gains
+    slow = dm.demonstrator(vehicle, 0.7).pid.gains
+    np.testing.assert_allclose(slow.outer.output_limit, 0.7 * tuned.outer.output_limit)
+    np.testing.assert_array_equal(slow.as_vector(), tuned.as_vector())  # same 36 gains
+    np.testing.assert_array_equal(slow.inner.output_limit, tuned.inner.output_limit)
+    with pytest.raises(ConfigError, match="demonstrator_twist_limit_scale"):
+        dm.DemoConfig.from_config({**DEMO_BLOCK, "demonstrator_twist_limit_scale": 0},
+                                  Checker("x.yaml"))
