@@ -76,10 +76,7 @@ tune-pid: $(STAMP)
 train-hp: $(STAMP)
 	$(PY) -m controller_node.train --config controller_node/config/train_tqc_hp.yaml $(ARGS)
 
-# TQC-EA in two stages: 1 h on 'cover' starts, then 45 min more from those networks.
 train-ea: $(STAMP)
-	test -f runs/tqc-ea-cover/final_model.zip || $(PY) -m controller_node.train \
-	  --config controller_node/config/train_tqc_ea_stage1.yaml --out runs/tqc-ea-cover --no-ship
 	$(PY) -m controller_node.train --config controller_node/config/train_tqc_ea.yaml $(ARGS)
 
 # The paper's Fig. 2: SAC and TD3 on TQC-HP's env, reward, seed and budget (~35 min each

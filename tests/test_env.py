@@ -12,13 +12,13 @@ from controller_node.policy_export import MLPPolicy, export
 
 
 def tiny_training_config(path, **overrides) -> dict:
-    """The shipped TQC-HP config shrunk to a seconds-long run, with ``overrides``,
+    """The from-scratch TQC-HP config (v2) shrunk to a seconds-long run, with ``overrides``,
     written as YAML to ``path``; returns the dict."""
     import yaml
 
     from controller_node import train
 
-    cfg = yaml.safe_load((train.ROOT / "controller_node/config/train_tqc_hp.yaml").read_text())
+    cfg = yaml.safe_load((train.ROOT / "controller_node/config/ablation_v2_hp.yaml").read_text())
     cfg.update(n_envs=2, gradient_steps=1, batch_size=32, buffer_size=5000,
                net_arch=[16, 16], n_quantiles=5, log_every=400)
     cfg.update(overrides)

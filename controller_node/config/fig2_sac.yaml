@@ -1,4 +1,4 @@
-# Fig. 2: sac on TQC-HP's env, reward, seed, network and step budget (make fig2).
+# Fig. 2: sac on the from-scratch TQC-HP run's (ablation_v2_hp.yaml) env, reward, seed, network and step budget (make fig2).
 name: fig2-sac
 algo: sac
 seed: 1

@@ -1,4 +1,4 @@
-# Fig. 2: td3 on TQC-HP's env, reward, seed, network and step budget (make fig2).
+# Fig. 2: td3 on the from-scratch TQC-HP run's (ablation_v2_hp.yaml) env, reward, seed, network and step budget (make fig2).
 name: fig2-td3
 algo: td3
 seed: 1

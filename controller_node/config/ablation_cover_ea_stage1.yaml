@@ -1,4 +1,4 @@
-# TQC-EA stage 1 of 2 (make train-ea): v2 settings on "cover" starts, 1-hour budget (README, "TQC").
+# Ablation: TQC-EA stage 1 of 2 (v2 settings on "cover" starts, 1-hour budget; README, "Ablation").
 name: tqc-ea-cover
 algo: tqc
 seed: 1

@@ -1,4 +1,5 @@
-name: ea-seeded-A
+# Ablation (seeded A + 8-step TD, TQC-EA reward, tuned-PID demonstrator) — controller_node/demonstrations.py; README, "Ablation".
+name: ea-seeded-n8
 algo: tqc
 seed: 1
 n_envs: 16
@@ -36,3 +37,4 @@ env:
   reward_scale: 0.1
   start_distribution: wide
   domain_randomization: false
+n_steps: 8

@@ -1,4 +1,5 @@
-name: hp-seeded-B
+# Ablation (seeded A, TQC-EA reward) — controller_node/demonstrations.py; README, "Ablation".
+name: ea-seeded-A
 algo: tqc
 seed: 1
 n_envs: 16
@@ -27,12 +28,12 @@ demonstrations:
   dagger_iterations: 8
   bc_steps: 4000
   bc_log_std: -2.0
-  actor_frozen_env_steps: 80000
-  actor_learning_rate_scale: 0.03
-  bc_weight: 5.0
-  bc_weight_until_env_steps: 400000
+  actor_frozen_env_steps: 40000
+  actor_learning_rate_scale: 0.1
+  bc_weight: 20.0
+  bc_weight_until_env_steps: 1000000
 env:
-  reward: tqc-hp
+  reward: tqc-ea
   reward_scale: 0.1
   start_distribution: wide
   domain_randomization: false

@@ -1,5 +1,5 @@
-# TQC-EA seeded with the tuned PID's flights (controller_node/demonstrations.py; README, "TQC").
-name: tqc-ea-seeded
+# Ablation (seeded v0: the actor collapsed): TQC-HP seeded with the tuned PID's flights (controller_node/demonstrations.py; README, "TQC").
+name: tqc-hp-seeded-v0
 algo: tqc
 seed: 1
 n_envs: 16
@@ -26,12 +26,11 @@ demonstrations:
   dagger_iterations: 8
   bc_steps: 4000
   bc_log_std: -2.0         # exploration σ ≈ 0.14 around the cloned action
-  actor_frozen_env_steps: 40000     # critics learn the clone's value first
-  actor_learning_rate_scale: 0.1    # the actor moves at 3e-5 → 1e-5
-  bc_weight: 5.0
-  bc_weight_until_env_steps: 400000
+  actor_frozen_env_steps: 20000     # critics learn the clone's value first
+  bc_weight: 2.0
+  bc_weight_until_env_steps: 150000
 env:
-  reward: tqc-ea
+  reward: tqc-hp
   reward_scale: 0.1        # constant positive rescaling of eq. 5 (keeps Q values O(100))
   start_distribution: wide
   domain_randomization: false

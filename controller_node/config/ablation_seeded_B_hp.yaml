@@ -1,4 +1,5 @@
-name: ea-seeded-n8
+# Ablation (seeded B): actor frozen 80 k, actor lr x 0.03, 5 quantiles dropped per net — controller_node/demonstrations.py; README, "Ablation".
+name: hp-seeded-B
 algo: tqc
 seed: 1
 n_envs: 16
@@ -27,13 +28,12 @@ demonstrations:
   dagger_iterations: 8
   bc_steps: 4000
   bc_log_std: -2.0
-  actor_frozen_env_steps: 40000
-  actor_learning_rate_scale: 0.1
-  bc_weight: 20.0
-  bc_weight_until_env_steps: 1000000
+  actor_frozen_env_steps: 80000
+  actor_learning_rate_scale: 0.03
+  bc_weight: 5.0
+  bc_weight_until_env_steps: 400000
 env:
-  reward: tqc-ea
+  reward: tqc-hp
   reward_scale: 0.1
   start_distribution: wide
   domain_randomization: false
-n_steps: 8

@@ -1,3 +1,4 @@
+# Ablation (seeded A): bc_weight 20 until 1 M, 5 quantiles dropped per net — controller_node/demonstrations.py; README, "Ablation".
 name: hp-seeded-A
 algo: tqc
 seed: 1

@@ -1,5 +1,5 @@
-# TQC-HP seeded with the tuned PID's flights (controller_node/demonstrations.py; README, "TQC").
-name: tqc-hp-seeded
+# Ablation (seeded v1): TQC-HP seeded with the tuned PID's flights (controller_node/demonstrations.py; README, "TQC").
+name: tqc-hp-seeded-v1
 algo: tqc
 seed: 1
 n_envs: 16
