@@ -39,5 +39,9 @@ def test_curve_tables_a_run_against_the_pid(tmp_path):
     shutil.copy2(shipped, run / "snapshots" / "policy_400000.safetensors")
     lines = curve.table(run).splitlines()
     assert len(lines) == 4 and lines[2].startswith("| tuned PID |")
-    assert lines[3].startswith("| policy_400000 | 400000 |") and "/729 |" in lines[3]
+    from controller_node.policy_export import MLPPolicy
+
+    # The env-steps column comes from the policy's own metadata, not the file name.
+    steps = MLPPolicy.load(shipped).metadata["env_steps"]
+    assert lines[3].startswith(f"| policy_400000 | {steps} |") and "/729 |" in lines[3]
     assert "-231 / -260" in lines[2]  # the PID on the paper's reward (README)
