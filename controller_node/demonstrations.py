@@ -15,8 +15,9 @@ training budget (their wall time is counted in meta.json):
    narrow around the demonstrated action instead of at SB3's σ ≈ 1. Cloning the PID's
    own flights alone is not enough (measured: 7/729 settled with
    ``config/ablation_seeded_bc_only_hp.yaml``; small errors take the clone to states
-   the PID never visits), so ``dagger_iterations`` times the clone flies ``episodes_per_env`` episodes per env itself, the PID labels every state it
-   visits, and the actor is fitted again on everything so far. Those flights go into
+   the PID never visits), so ``dagger_iterations`` times the clone flies
+   ``episodes_per_env`` episodes per env itself, the PID labels every state it visits,
+   and the actor is fitted again on everything so far. Those flights go into
    the replay buffer too (they are the environment's transitions under the clone).
 3. **A regularised actor update** during TQC (TD3+BC, Fujimoto & Gu 2021, there
    offline): for the first ``actor_frozen_env_steps`` the actor is not updated, so
