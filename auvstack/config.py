@@ -63,6 +63,11 @@ class Checker:
             self.fail(key, f"must be non-negative, got {value!r}")
         return v
 
+    def integer(self, value: Any, key: str, minimum: int = 0) -> int:
+        if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
+            self.fail(key, f"must be an integer >= {minimum}, got {value!r}")
+        return value
+
     def vector(self, value: Any, key: str, length: int, nonpos: bool = False,
                positive: bool = False) -> np.ndarray:
         if not isinstance(value, (list, tuple)) or len(value) != length:

@@ -75,16 +75,11 @@ class DemoConfig:
     @classmethod
     def from_config(cls, raw, checker: Checker) -> DemoConfig:
         checker.keys(raw, "demonstrations", _REQUIRED, _OPTIONAL)
-        ints = {}
-        for k in ("episodes_per_env", "dagger_iterations", "bc_steps", "actor_frozen_env_steps",
-                  "bc_weight_until_env_steps", "bc_batch_size", "seed_offset"):
-            if k in raw:
-                if isinstance(raw[k], bool) or not isinstance(raw[k], int) or raw[k] < 0:
-                    checker.fail(f"demonstrations.{k}", f"must be a non-negative integer, "
-                                                        f"got {raw[k]!r}")
-                ints[k] = raw[k]
-        if ints["episodes_per_env"] < 1:
-            checker.fail("demonstrations.episodes_per_env", "must be at least 1")
+        ints = {k: checker.integer(raw[k], f"demonstrations.{k}",
+                                   minimum=1 if k == "episodes_per_env" else 0)
+                for k in ("episodes_per_env", "dagger_iterations", "bc_steps",
+                          "actor_frozen_env_steps", "bc_weight_until_env_steps",
+                          "bc_batch_size", "seed_offset") if k in raw}
         floats = {"bc_log_std": checker.number(raw["bc_log_std"], "demonstrations.bc_log_std"),
                   "bc_weight": checker.number(raw["bc_weight"], "demonstrations.bc_weight",
                                               nonneg=True)}

@@ -52,9 +52,8 @@ def load_config(path: str) -> dict:
     c.keys(raw, "", _KEYS, _OPTIONAL)
     if raw["algo"] not in ("tqc", "sac", "td3"):
         c.fail("algo", "must be tqc, sac or td3")
-    if "n_steps" in raw and (isinstance(raw["n_steps"], bool) or not isinstance(raw["n_steps"], int)
-                             or raw["n_steps"] < 1):
-        c.fail("n_steps", f"must be a positive integer (1 = one-step TD), got {raw['n_steps']!r}")
+    if "n_steps" in raw:  # 1 = one-step TD
+        c.integer(raw["n_steps"], "n_steps", minimum=1)
     for k in ("seed", "n_envs", "total_env_steps", "gradient_steps", "batch_size",
               "buffer_size", "learning_starts", "torch_threads", "checkpoint_every", "log_every"):
         if not isinstance(raw[k], int) or raw[k] < 0:
