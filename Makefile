@@ -79,8 +79,8 @@ train-hp: $(STAMP)
 train-ea: $(STAMP)
 	$(PY) -m controller_node.train --config controller_node/config/train_tqc_ea.yaml $(ARGS)
 
-# The paper's Fig. 2: SAC and TD3 on the from-scratch TQC-HP run's (v2) env, reward, seed and budget (~35 min each
-# here), then the figure and table (results/fig2_algorithms.png, results/fig2.md).
+# The paper's Fig. 2: SAC and TD3 on the from-scratch TQC-HP run's (v2) env, reward, seed
+# and budget (~35 min each here), then the figure and table (results/fig2_algorithms.png, results/fig2.md).
 fig2: $(STAMP)
 	for a in sac td3; do test -f runs/fig2-$$a/policy.safetensors || $(PY) -m controller_node.train \
 	    --config controller_node/config/fig2_$$a.yaml --no-ship --out runs/fig2-$$a || exit 1; done

@@ -146,7 +146,7 @@ def collect(env_config: EnvConfig, n_envs: int, episodes_per_env: int, seed: int
     the learner's trajectory (DAgger, Ross et al. 2011): the states a cloned policy
     reaches by its own small errors, which the PID's flights never visit."""
     batch = AUVBatch(n_envs, env_config, seed)
-    controller = controller or PIDController(batch.vehicle)
+    controller = controller or demonstrator(batch.vehicle)
     steps = env_config.episode_steps
     T = episodes_per_env * steps
     obs = np.empty((T, n_envs, task.OBS_DIM), np.float32)
@@ -207,8 +207,7 @@ def behaviour_clone(actor, demos: Demonstrations, cfg: DemoConfig, seed: int) ->
         opt.step()
     with th.no_grad():
         idx = th.as_tensor(rng.integers(0, len(obs), 20000))
-        mean, _, _ = actor.get_action_dist_params(obs_t[idx])
-        return float(th.mean((th.tanh(mean) - act_t[idx]) ** 2))
+        return float(th.mean((actor(obs_t[idx], deterministic=True) - act_t[idx]) ** 2))
 
 
 class DemoRegularisedOptimizer:
@@ -221,13 +220,13 @@ class DemoRegularisedOptimizer:
     Everything else (``param_groups`` for the learning-rate schedule, ``state_dict`` for
     checkpoints) is the wrapped optimizer's."""
 
-    def __init__(self, inner, actor, demos: Demonstrations, cfg: DemoConfig, clock, seed: int):
+    def __init__(self, inner, actor, pairs: tuple[np.ndarray, np.ndarray], cfg: DemoConfig,
+                 clock, seed: int):
         import torch as th
 
         self.inner = inner
         self.actor = actor
-        obs, act = demos.pairs()
-        self.obs, self.act = th.as_tensor(obs), th.as_tensor(act)
+        self.obs, self.act = (th.as_tensor(x) for x in pairs)  # Demonstrations.pairs()
         self.cfg = cfg
         self.clock = clock  # () -> env steps so far (model.num_timesteps)
         self.rng = np.random.default_rng(seed)
@@ -278,8 +277,7 @@ def seed_actor(model, env_config: EnvConfig, cfg: DemoConfig, seed: int,
 
     def learner(obs):
         with th.no_grad():
-            mean, _, _ = model.actor.get_action_dist_params(th.as_tensor(obs))
-            return th.tanh(mean).numpy()
+            return model.actor(th.as_tensor(obs), deterministic=True).numpy()
 
     vehicle = load_vehicle(env_config.vehicle)
 
@@ -313,15 +311,14 @@ def save(demos: Demonstrations, path) -> None:
     np.savez_compressed(path, obs=obs, expert_action=act)
 
 
-def load_pairs(path) -> Demonstrations:
+def load_pairs(path) -> tuple[np.ndarray, np.ndarray]:
     data = np.load(path)
-    obs, act = data["obs"][:, None, :], data["expert_action"][:, None, :]
-    n = len(obs)
-    return Demonstrations(obs, obs, act, act, np.zeros((n, 1), np.float32),
-                          np.zeros((n, 1), bool))
+    return data["obs"], data["expert_action"]
 
 
-def regularise_actor(model, demos: Demonstrations, cfg: DemoConfig, seed: int) -> None:
-    """Part 3: wrap the actor's optimizer (``DemoRegularisedOptimizer``)."""
+def regularise_actor(model, pairs: tuple[np.ndarray, np.ndarray], cfg: DemoConfig,
+                     seed: int) -> None:
+    """Part 3: wrap the actor's optimizer (``DemoRegularisedOptimizer``) around the
+    (observation, PID action) pairs."""
     model.actor.optimizer = DemoRegularisedOptimizer(
-        model.actor.optimizer, model.actor, demos, cfg, lambda: model.num_timesteps, seed)
+        model.actor.optimizer, model.actor, pairs, cfg, lambda: model.num_timesteps, seed)

@@ -297,7 +297,7 @@ def train(cfg: dict, out: Path, resume: bool = False) -> Path:
         demo_cfg = demonstrations.DemoConfig(**cfg["demonstrations"])
         pairs_file = out / "demonstrations.npz"
         if resume:  # the replay buffer already holds them; the regulariser needs the pairs
-            demos = demonstrations.load_pairs(pairs_file)
+            pairs = demonstrations.load_pairs(pairs_file)
         else:
             def log(msg):
                 sys.stderr.write(f"[{cfg['name']}] {msg}\n")
@@ -305,8 +305,9 @@ def train(cfg: dict, out: Path, resume: bool = False) -> Path:
             demos, extra["demonstrations"] = demonstrations.seed_actor(
                 model, env_cfg, demo_cfg, cfg["seed"], log)
             demonstrations.save(demos, pairs_file)
+            pairs = demos.pairs()
             extra["demonstrations"]["wall_time_s"] = round(time.time() - t0, 1)
-        demonstrations.regularise_actor(model, demos, demo_cfg, cfg["seed"])
+        demonstrations.regularise_actor(model, pairs, demo_cfg, cfg["seed"])
     total = cfg["total_env_steps"]
     model.learn(total_timesteps=total - start,
                 callback=build_callback(cfg, out, total, start,

@@ -101,7 +101,7 @@ def test_regularised_optimizer_freezes_then_pulls_towards_the_demonstrations():
     demos = dm.collect(SHORT, 2, 1, seed=3)
     clock = {"t": 0}
     opt = dm.DemoRegularisedOptimizer(th.optim.SGD(actor.parameters(), lr=0.1), actor,
-                                      demos, cfg, lambda: clock["t"], seed=0)
+                                      demos.pairs(), cfg, lambda: clock["t"], seed=0)
     w0 = actor.mu.weight.detach().clone()
     opt.zero_grad()
     opt.step()  # frozen: no update even with the regulariser's weight ahead
@@ -167,7 +167,7 @@ def test_actor_learning_rate_scale_shrinks_the_step_and_leaves_the_schedule_alon
                                "actor_learning_rate_scale": scale})
         demos = dm.collect(SHORT, 1, 1, seed=0)
         opt = dm.DemoRegularisedOptimizer(th.optim.SGD(lin.parameters(), lr=0.1), lin,
-                                          demos, cfg, lambda: 10, seed=0)
+                                          demos.pairs(), cfg, lambda: 10, seed=0)
         opt.zero_grad()
         lin(th.ones(1, 3)).sum().backward()
         opt.step()
