@@ -42,7 +42,7 @@ _KEYS = {"name", "algo", "seed", "n_envs", "total_env_steps", "gradient_steps", 
          "torch_threads", "checkpoint_every", "log_every", "env"}
 _OPTIONAL = {"top_quantiles_to_drop_per_net", "n_quantiles", "n_critics", "ent_coef",
              "action_noise_std", "max_wall_time_s", "init_from", "learning_rate_final",
-             "normalize_observations", "demonstrations", "n_steps"}
+             "normalize_observations", "demonstrations", "n_steps", "target_entropy"}
 _ENV_KEYS = {"reward", "reward_scale", "start_distribution", "domain_randomization"}
 
 
@@ -54,6 +54,10 @@ def load_config(path: str) -> dict:
         c.fail("algo", "must be tqc, sac or td3")
     if "n_steps" in raw:  # 1 = one-step TD
         c.integer(raw["n_steps"], "n_steps", minimum=1)
+    if "target_entropy" in raw:  # SB3's default: -(number of actions)
+        if raw["algo"] == "td3":
+            c.fail("target_entropy", "works with algo tqc or sac (TD3 has no entropy term)")
+        c.number(raw["target_entropy"], "target_entropy")
     for k in ("seed", "n_envs", "total_env_steps", "gradient_steps", "batch_size",
               "buffer_size", "learning_starts", "torch_threads", "checkpoint_every", "log_every"):
         if not isinstance(raw[k], int) or raw[k] < 0:
@@ -154,14 +158,17 @@ def make_model(cfg: dict, env, tensorboard_dir: str | None):
         policy_kwargs=dict(net_arch=list(cfg["net_arch"])), seed=cfg["seed"], verbose=0,
         tensorboard_log=tensorboard_dir, device="cpu",
     )
+    # the automatic α (Haarnoja et al. 2018) drives the policy's entropy to target_entropy
+    entropy = dict(ent_coef=cfg.get("ent_coef", "auto"),
+                   target_entropy=float(cfg.get("target_entropy", -env.action_space.shape[0])))
     if cfg["algo"] == "tqc":
         pk = common["policy_kwargs"]
         pk["n_quantiles"] = cfg.get("n_quantiles", 25)
         pk["n_critics"] = cfg.get("n_critics", 2)
         return TQC("MlpPolicy", env, top_quantiles_to_drop_per_net=cfg.get(
-            "top_quantiles_to_drop_per_net", 2), ent_coef=cfg.get("ent_coef", "auto"), **common)
+            "top_quantiles_to_drop_per_net", 2), **entropy, **common)
     if cfg["algo"] == "sac":
-        return SAC("MlpPolicy", env, ent_coef=cfg.get("ent_coef", "auto"), **common)
+        return SAC("MlpPolicy", env, **entropy, **common)
     # TD3's policy is deterministic: it explores only through added Gaussian action noise
     # (Fujimoto et al. 2018 use σ = 0.1 of the action range; SB3's default is none).
     from stable_baselines3.common.noise import NormalActionNoise

@@ -253,3 +253,21 @@ def test_n_step_returns_train_and_a_bad_value_is_one_line(tmp_path, capsys):
     assert train.main(["--config", str(path), "--no-ship"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "n_steps" in err[0]
+
+
+def test_target_entropy_reaches_sb3_and_a_bad_value_is_one_line(tmp_path, capsys):
+    from controller_node import train
+
+    path = tmp_path / "e.yaml"
+    tiny_training_config(path)
+    cfg = train.load_config(str(path))
+    default = train.make_model(cfg, AUVVecEnv(cfg["n_envs"], EnvConfig(**cfg["env"])), None)
+    assert default.target_entropy == -8.0  # SB3's -(number of actions)
+    tiny_training_config(path, target_entropy=-16.0)
+    cfg = train.load_config(str(path))
+    model = train.make_model(cfg, AUVVecEnv(cfg["n_envs"], EnvConfig(**cfg["env"])), None)
+    assert model.target_entropy == -16.0
+    tiny_training_config(path, target_entropy="low")
+    assert train.main(["--config", str(path), "--no-ship"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "target_entropy" in err[0]
