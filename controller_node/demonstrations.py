@@ -19,6 +19,13 @@ training budget (their wall time is counted in meta.json):
    ``episodes_per_env`` episodes per env itself, the PID labels every state it visits,
    and the actor is fitted again on everything so far. Those flights go into
    the replay buffer too (they are the environment's transitions under the clone).
+   ``‖tanh(μ) − a‖²`` has a vanishing gradient as tanh(μ) → ±1, so a clone under-
+   saturates: in the first second on the 729 grid the PID commands 12 % of its
+   thrusters to |a| > 0.98, the TQC-HP seeded without this 3 %, and its transients are slower.
+   With ``bc_saturation_weight`` > 0 every saturated demonstration (|a_d| ≥
+   ``SATURATED_ACTION``) adds ``bc_saturation_weight · max(0, atanh(0.98) − sign(a_d) μ)²``:
+   a hinge on the pre-squash mean that stops once the clone saturates as far as the
+   PID (in parts 2 and 3).
 3. **A regularised actor update** during TQC (TD3+BC, Fujimoto & Gu 2021, there
    offline): for the first ``actor_frozen_env_steps`` the actor is not updated, so
    the critics first learn the value of the cloned policy from its own data; after
@@ -54,7 +61,8 @@ from controller_node.pid import PIDGains
 _REQUIRED = {"episodes_per_env", "dagger_iterations", "bc_steps", "bc_log_std",
              "actor_frozen_env_steps", "bc_weight", "bc_weight_until_env_steps"}
 _OPTIONAL = {"bc_learning_rate", "bc_batch_size", "seed_offset", "actor_learning_rate_scale",
-             "demonstrator_twist_limit_scale"}
+             "demonstrator_twist_limit_scale", "bc_saturation_weight"}
+SATURATED_ACTION = 0.98  # |a| at or past which a demonstrated thruster command is saturated
 
 
 @dataclass(frozen=True)
@@ -70,6 +78,7 @@ class DemoConfig:
     actor_learning_rate_scale: float = 1.0  # the actor's TQC learning rate × this
     demonstrator_twist_limit_scale: float = 1.0  # the PID's ν_max × this (a slower PID)
     bc_batch_size: int = 256
+    bc_saturation_weight: float = 0.0  # the saturation hinge of part 2 (0: off)
     seed_offset: int = 1000  # the demonstrations' starts differ from the training envs'
 
     @classmethod
@@ -87,6 +96,9 @@ class DemoConfig:
                   "demonstrator_twist_limit_scale"):
             if k in raw:
                 floats[k] = checker.number(raw[k], f"demonstrations.{k}", positive=True)
+        if "bc_saturation_weight" in raw:
+            floats["bc_saturation_weight"] = checker.number(
+                raw["bc_saturation_weight"], "demonstrations.bc_saturation_weight", nonneg=True)
         return cls(**ints, **floats)
 
     def weight(self, env_steps: int) -> float:
@@ -181,11 +193,16 @@ def fill_replay_buffer(buffer, demos: Demonstrations) -> None:
                    trunc.astype(np.float32), infos)
 
 
-def _bc_loss(actor, obs, action, log_std_target: float | None):
+def _bc_loss(actor, obs, action, log_std_target: float | None, saturation_weight: float = 0.0):
+    """‖tanh(μ) − a‖² (+ the saturation hinge, + the log σ pull) of parts 2 and 3."""
     import torch as th
 
     mean, log_std, _ = actor.get_action_dist_params(obs)
     loss = th.mean((th.tanh(mean) - action) ** 2)
+    if saturation_weight > 0:
+        saturated = (action.abs() >= SATURATED_ACTION).to(mean.dtype)
+        shortfall = th.relu(float(np.arctanh(SATURATED_ACTION)) - th.sign(action) * mean)
+        loss = loss + saturation_weight * th.mean(saturated * shortfall ** 2)
     if log_std_target is not None:
         loss = loss + 0.1 * th.mean((log_std - log_std_target) ** 2)
     return loss
@@ -201,7 +218,7 @@ def behaviour_clone(actor, demos: Demonstrations, cfg: DemoConfig, seed: int) ->
     opt = th.optim.Adam(actor.parameters(), lr=cfg.bc_learning_rate)
     for _ in range(cfg.bc_steps):
         idx = th.as_tensor(rng.integers(0, len(obs), cfg.bc_batch_size))
-        loss = _bc_loss(actor, obs_t[idx], act_t[idx], cfg.bc_log_std)
+        loss = _bc_loss(actor, obs_t[idx], act_t[idx], cfg.bc_log_std, cfg.bc_saturation_weight)
         opt.zero_grad()
         loss.backward()
         opt.step()
@@ -253,7 +270,8 @@ class DemoRegularisedOptimizer:
         w = self.cfg.weight(t)
         if w > 0:
             idx = th.as_tensor(self.rng.integers(0, len(self.obs), self.cfg.bc_batch_size))
-            (w * _bc_loss(self.actor, self.obs[idx], self.act[idx], None)).backward()
+            (w * _bc_loss(self.actor, self.obs[idx], self.act[idx], None,
+                          self.cfg.bc_saturation_weight)).backward()
         scale = self.cfg.actor_learning_rate_scale
         lrs = [g["lr"] for g in self.inner.param_groups]
         for g in self.inner.param_groups:

@@ -122,12 +122,40 @@ def test_regularised_optimizer_freezes_then_pulls_towards_the_demonstrations():
     assert opt.state_dict() == opt.inner.state_dict()
 
 
+def test_saturation_hinge_acts_only_on_saturated_commands_short_of_atanh_098():
+    import torch as th
+
+    class Actor:  # SB3's actor method the loss uses, returning fixed pre-squash means
+        def __init__(self, mean):
+            self.mean = th.tensor([mean], requires_grad=True)
+
+        def get_action_dist_params(self, obs):
+            return self.mean, th.zeros_like(self.mean), {}
+
+    mean = [1.0, -3.0, 0.5, 2.5, 1.0, 0.0, 0.0, 0.0]
+    action = th.tensor([[1.0, -1.0, 0.5, 0.99, 0.97, 0.0, 0.0, 0.0]])
+    # saturated: 1.0 (mean 1.0 short of atanh(0.98) = 2.2976), -1.0 (mean -3: past it),
+    # 0.99 (mean 2.5: past it); 0.97 is not saturated although its mean is short
+    mse = float(th.mean((th.tanh(th.tensor([mean])) - action) ** 2))
+    obs = th.zeros(1, task.OBS_DIM)
+    assert dm._bc_loss(Actor(mean), obs, action, None).item() == pytest.approx(mse)
+    hinged = dm._bc_loss(Actor(mean), obs, action, None, saturation_weight=2.0).item()
+    assert hinged == pytest.approx(mse + 2.0 * (np.arctanh(0.98) - 1.0) ** 2 / 8, rel=1e-6)
+    actor = Actor(mean)
+    dm._bc_loss(actor, obs, action, None, saturation_weight=2.0).backward()
+    plain = Actor(mean)
+    dm._bc_loss(plain, obs, action, None).backward()
+    pushed = (actor.mean.grad - plain.mean.grad)[0]
+    assert pushed[0] < 0 and th.all(pushed[1:] == 0)  # gradient descent raises mean[0] only
+
+
 @pytest.mark.parametrize("block, key", [
     ({**DEMO_BLOCK, "episodes_per_env": 0}, "demonstrations.episodes_per_env"),
     ({**DEMO_BLOCK, "bc_weight": -1}, "demonstrations.bc_weight"),
     ({**DEMO_BLOCK, "bc_steps": 2.5}, "demonstrations.bc_steps"),
     ({k: v for k, v in DEMO_BLOCK.items() if k != "bc_log_std"}, "bc_log_std"),
     ({**DEMO_BLOCK, "typo": 1}, "typo"),
+    ({**DEMO_BLOCK, "bc_saturation_weight": -0.1}, "demonstrations.bc_saturation_weight"),
 ])
 def test_bad_demonstrations_block_names_the_key(block, key):
     with pytest.raises(ConfigError, match=key):
