@@ -180,7 +180,7 @@ def make_model(cfg: dict, env, tensorboard_dir: str | None):
 
 
 def build_callback(cfg: dict, out: Path, total: int, start_steps: int,
-                   prior_wall_s: float = 0.0, normalizer=None):
+                   prior_wall_s: float = 0.0, normalizer=None, commit: str = "unknown"):
     from stable_baselines3.common.callbacks import BaseCallback
 
     class ProgressCSV(BaseCallback):
@@ -234,7 +234,7 @@ def build_callback(cfg: dict, out: Path, total: int, start_steps: int,
                 # Wall time summed over resumes, so that meta.json reports the whole run.
                 wall_s = round(prior_wall_s + time.time() - self.t0, 1)
                 (out / "checkpoint.json").write_text(json.dumps({
-                    "env_steps": steps, "wall_time_s": wall_s}))
+                    "env_steps": steps, "wall_time_s": wall_s, "git_commit": commit}))
                 # A weights-only snapshot per checkpoint: the learning curve on the 729
                 # grid (wall time to beat the PID) is measured from these.
                 policy_export.export(self.model, out / "snapshots" / f"policy_{steps}.safetensors",
@@ -257,6 +257,7 @@ def train(cfg: dict, out: Path, resume: bool = False) -> Path:
     from sb3_contrib import TQC
     from stable_baselines3 import SAC, TD3
 
+    commit = git_commit()  # the code this run trains with, not the checkout at its end
     out.mkdir(parents=True, exist_ok=True)
     env_cfg = EnvConfig(**cfg["env"])
     env = AUVVecEnv(cfg["n_envs"], env_cfg, seed=cfg["seed"])
@@ -318,7 +319,7 @@ def train(cfg: dict, out: Path, resume: bool = False) -> Path:
     total = cfg["total_env_steps"]
     model.learn(total_timesteps=total - start,
                 callback=build_callback(cfg, out, total, start,
-                                        prior_wall + time.time() - t0, normalizer),
+                                        prior_wall + time.time() - t0, normalizer, commit),
                 reset_num_timesteps=not resume)
     wall = prior_wall + time.time() - t0
     model.save(out / "final_model.zip")
@@ -326,7 +327,7 @@ def train(cfg: dict, out: Path, resume: bool = False) -> Path:
     meta = {
         "name": cfg["name"], "algo": cfg["algo"], "config": cfg, "seed": cfg["seed"],
         "env_steps": steps, "gradient_steps": int(model._n_updates),
-        "wall_time_s": round(wall, 1), "git_commit": git_commit(), **extra,
+        "wall_time_s": round(wall, 1), "git_commit": commit, **extra,
     }
     if normalizer is not None:  # beside final_model.zip; NORMALIZER_FILE stays the checkpoint's
         normalizer.save(out / f"final_{NORMALIZER_FILE}")
@@ -349,7 +350,8 @@ def export_checkpoint(cfg: dict, run_dir: Path) -> None:
 
         normalizer = VecNormalize.load(str(run_dir / NORMALIZER_FILE),
                                        AUVVecEnv(1, EnvConfig(**cfg["env"])))
-    steps = int(json.loads((run_dir / "checkpoint.json").read_text())["env_steps"])
+    ckpt_info = json.loads((run_dir / "checkpoint.json").read_text())
+    steps = int(ckpt_info["env_steps"])
     rows = list(csv.DictReader((run_dir / "progress.csv").open()))
     wall = max(float(r["wall_s"]) for r in rows if int(r["env_steps"]) <= steps)
     with (run_dir / "progress.csv").open() as f:
@@ -358,7 +360,7 @@ def export_checkpoint(cfg: dict, run_dir: Path) -> None:
     meta = {
         "name": cfg["name"], "algo": cfg["algo"], "config": {**cfg, "total_env_steps": steps},
         "seed": cfg["seed"], "env_steps": steps, "gradient_steps": int(model._n_updates),
-        "wall_time_s": round(wall, 1), "git_commit": git_commit(),
+        "wall_time_s": round(wall, 1), "git_commit": ckpt_info.get("git_commit", git_commit()),
         "stopped_at_checkpoint": True,
     }
     policy_export.export(model, run_dir / "policy.safetensors", meta, normalizer)

@@ -130,11 +130,22 @@ def test_training_checkpoints_and_resumes(tmp_path):
     assert snaps and MLPPolicy.load(snaps[0]).metadata["name"] == "resume-test"
 
 
-def test_wall_time_budget_stops_training_early(tmp_path):
+def test_wall_time_budget_stops_training_early(tmp_path, monkeypatch):
+    """...and meta.json records the commit the run started from, not the one checked out
+    when it ended (a run of an hour outlives commits)."""
     import json
 
     from controller_node import train
 
+    checkout = {"commit": "at-start"}
+    monkeypatch.setattr(train, "git_commit", lambda: checkout["commit"])
+    build_callback = train.build_callback
+
+    def commit_while_training(*args, **kwargs):  # someone commits once learning begins
+        checkout["commit"] = "committed-during-the-run"
+        return build_callback(*args, **kwargs)
+
+    monkeypatch.setattr(train, "build_callback", commit_while_training)
     path = tmp_path / "cfg.yaml"
     tiny_training_config(path, total_env_steps=100_000, learning_starts=50,
                          checkpoint_every=0, name="budget-test", max_wall_time_s=1.0)
@@ -142,6 +153,7 @@ def test_wall_time_budget_stops_training_early(tmp_path):
     assert train.main(["--config", str(path), "--out", str(out), "--no-ship"]) == 0
     meta = json.loads((out / "meta.json").read_text())
     assert 0 < meta["env_steps"] < 100_000 and 1.0 <= meta["wall_time_s"] < 30
+    assert meta["git_commit"] == "at-start"
 
 
 def test_init_from_starts_with_the_source_networks(tmp_path, capsys):
