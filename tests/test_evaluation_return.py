@@ -24,6 +24,27 @@ def test_paper_return_sums_the_training_reward_by_hand():
                                       - 4 * 2.0 - 0.8 * 4 - 0.3 * 4))
 
 
+def test_reward_terms_split_the_return_by_hand():
+    """tools/reward_terms.py: each of eq. 5's terms alone, summing to the return."""
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tools"))
+    import reward_terms
+
+    pos_err = np.array([[[1.0, 0, 0]], [[0.5, 0, 0]], [[0.0, -2.0, 0]]])
+    att_err = np.array([[[0.0, 0, 0]], [[0.0, 0, 0.3]], [[0.0, 0, 0]]])
+    pwm = np.array([[[1900.0] * 8], [[1700.0] * 8]])
+    traj = Trajectories(position=pos_err, quaternion=np.zeros((3, 1, 4)), pos_err=pos_err,
+                        att_err=att_err, pwm=pwm)
+    terms = reward_terms.term_returns(traj, task.TQC_EA, scale=1.0)
+    np.testing.assert_allclose(terms, [-4 * 0.5, -4 * 2.0, 0.0, -1.7 * 0.3, -0.8 * 12,
+                                       -0.3 * 12])
+    assert terms.sum() == pytest.approx(paper_return(traj, task.TQC_EA, 1.0)[0])
+    late = reward_terms.term_returns(traj, task.TQC_EA, scale=1.0, first_step=1)
+    np.testing.assert_allclose(late, [0.0, -8.0, 0.0, 0.0, -0.8 * 4, -0.3 * 4])
+
+
 def test_curve_tables_a_run_against_the_pid(tmp_path):
     """evaluation.curve: one row per snapshot plus the PID's, returns included; a path
     that is not a run folder exits 2 with one line."""
