@@ -25,7 +25,8 @@ training budget (their wall time is counted in meta.json):
    With ``bc_saturation_weight`` > 0 every saturated demonstration (|a_d| ≥
    ``SATURATED_ACTION``) adds ``bc_saturation_weight · max(0, atanh(0.98) − sign(a_d) μ)²``:
    a hinge on the pre-squash mean that stops once the clone saturates as far as the
-   PID (in parts 2 and 3).
+   PID (in parts 2 and 3). Measured: a better clone (z RMSE 0.32 vs 0.34 m), but not a
+   better policy after TQC (README, "Ablation").
 3. **A regularised actor update** during TQC (TD3+BC, Fujimoto & Gu 2021, there
    offline): for the first ``actor_frozen_env_steps`` the actor is not updated, so
    the critics first learn the value of the cloned policy from its own data; after
@@ -78,7 +79,7 @@ class DemoConfig:
     actor_learning_rate_scale: float = 1.0  # the actor's TQC learning rate × this
     demonstrator_twist_limit_scale: float = 1.0  # the PID's ν_max × this (a slower PID)
     bc_batch_size: int = 256
-    bc_saturation_weight: float = 0.0  # the saturation hinge of part 2 (0: off)
+    bc_saturation_weight: float = 0.0  # the saturation hinge of parts 2 and 3 (0: off)
     seed_offset: int = 1000  # the demonstrations' starts differ from the training envs'
 
     @classmethod

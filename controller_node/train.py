@@ -6,14 +6,15 @@
 Writes to ``runs/<name>/``: ``progress.csv`` (episode reward, losses per log
 interval), checkpoints (model + replay buffer, for ``--resume``), and at the end the
 weights-only export ``policy.safetensors`` with ``meta.json`` (config, seed, steps,
-wall time, git commit). A progress line with ETA goes to stderr.
+wall time, the git commit it started from). A progress line with ETA goes to stderr.
 
 Optional config keys: ``max_wall_time_s`` (stop at the first step past it),
 ``learning_rate_final`` (linear ramp), ``normalize_observations`` (SB3 VecNormalize on
 the observation; its frozen statistics travel in the exported policy), ``init_from``
-(start from another run's SB3 checkpoint), ``demonstrations`` (seed TQC with the tuned
-PID's flights: :mod:`controller_node.demonstrations`; its wall time is the run's). A
-weights-only snapshot of the actor is written at every checkpoint to ``snapshots/``
+(start from another run's SB3 checkpoint), ``n_steps`` (n-step TD targets),
+``target_entropy`` (TQC/SAC's automatic-α target, default -8), ``demonstrations`` (seed
+TQC with the tuned PID's flights: :mod:`controller_node.demonstrations`; its wall time
+is the run's). A weights-only snapshot of the actor is written at every checkpoint to ``snapshots/``
 (``python -m evaluation.curve``).
 """
 

@@ -131,8 +131,8 @@ def test_training_checkpoints_and_resumes(tmp_path):
 
 
 def test_wall_time_budget_stops_training_early(tmp_path, monkeypatch):
-    """...and meta.json records the commit the run started from, not the one checked out
-    when it ended (a run of an hour outlives commits)."""
+    """max_wall_time_s stops the run early; meta.json records the commit the run started
+    from, not the one checked out when it ended (a run of an hour outlives commits)."""
     import json
 
     from controller_node import train
