@@ -361,7 +361,7 @@ def export_checkpoint(cfg: dict, run_dir: Path) -> None:
     meta = {
         "name": cfg["name"], "algo": cfg["algo"], "config": {**cfg, "total_env_steps": steps},
         "seed": cfg["seed"], "env_steps": steps, "gradient_steps": int(model._n_updates),
-        "wall_time_s": round(wall, 1), "git_commit": ckpt_info.get("git_commit", git_commit()),
+        "wall_time_s": round(wall, 1), "git_commit": ckpt_info.get("git_commit") or git_commit(),
         "stopped_at_checkpoint": True,
     }
     policy_export.export(model, run_dir / "policy.safetensors", meta, normalizer)

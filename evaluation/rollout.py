@@ -80,7 +80,12 @@ def paper_return(traj: Trajectories, weights: task.RewardWeights, scale: float =
     controller's trajectory: the objective TQC maximises, so a baseline can be scored on
     it too. The action is the PWM command mapped back to [-1, 1]; a(t−1) = 0 at the start,
     as in the training environment."""
+    return step_rewards(traj, weights, scale).sum(axis=0)
+
+
+def step_rewards(traj: Trajectories, weights: task.RewardWeights,
+                 scale: float = 0.1) -> np.ndarray:
+    """(K, N) reward of every step of ``traj`` (``paper_return`` sums them)."""
     action = task.pwm_to_action(traj.pwm)
     prev = np.concatenate([np.zeros_like(action[:1]), action[:-1]])
-    r = task.reward(traj.pos_err[1:], traj.att_err[1:], action, prev, weights, scale)
-    return r.sum(axis=0)
+    return task.reward(traj.pos_err[1:], traj.att_err[1:], action, prev, weights, scale)
