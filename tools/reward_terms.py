@@ -10,7 +10,9 @@ the hold phase after 7 s (every controller here has settled by then on average).
 terms are ``evaluation.rollout.step_rewards`` with all but one weight set to 0, so they add
 up to the return TQC maximises. A second table: how fast each one gets there (mean θ
 and |e_z| over the grid at 1, 2, 4 and 7 s) and the attitude trim it holds at 40 s (mean
-|θ_x|, |θ_y|, |θ_z| of e_θ, eq. 3).
+|θ_x|, |θ_y|, |θ_z| of e_θ, eq. 3). A third: the 27 grid starts that are already level
+(roll = pitch = yaw = 0), where all θ error is tilt the controller makes while it
+translates: its peak θ and the mean ‖e_p‖ at 2, 4 and 6 s.
 """
 
 from __future__ import annotations
@@ -28,6 +30,7 @@ from evaluation.rollout import paper_grid, paper_return, rollout, step_rewards
 TERMS = ("x", "y", "z", "θ", "Σ|ΔT|", "Σ|T|")
 HOLD_FROM_STEP = 140  # 7 s of 50 ms steps
 PROFILE_STEPS = (20, 40, 80, 140)  # 1, 2, 4, 7 s
+TRANSLATION_STEPS = (40, 80, 120)  # 2, 4, 6 s
 
 
 def term_returns(traj, weights: task.RewardWeights, scale: float = 0.1,
@@ -54,6 +57,19 @@ def profile(traj) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
             np.abs(traj.att_err[-1]).mean(axis=0))
 
 
+def level_translation(traj, starts: np.ndarray) -> tuple[float, float, np.ndarray]:
+    """Over the starts with zero roll, pitch and yaw: mean and RMS-over-time θ peak —
+    (mean per-episode max θ, mean per-episode RMS θ) — and mean ‖e_p‖ at
+    ``TRANSLATION_STEPS``."""
+    level = np.flatnonzero(np.all(starts[:, 3:] == 0.0, axis=1))
+    if level.size == 0:
+        raise ValueError("no start with zero roll, pitch and yaw")
+    theta = np.linalg.norm(traj.att_err[:, level], axis=-1)
+    distance = np.linalg.norm(traj.pos_err[list(TRANSLATION_STEPS)][:, level], axis=-1)
+    return (float(theta.max(axis=0).mean()), float(np.sqrt((theta ** 2).mean(axis=0)).mean()),
+            distance.mean(axis=1))
+
+
 def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("controllers", nargs="*", default=["pid", "tqc-hp"])
@@ -63,10 +79,12 @@ def main(argv: list[str]) -> int:
     vehicle = load_vehicle("mola")
     print(row(["controller", "phase", *TERMS, f"return ({args.reward})"]))
     print("|---" * (len(TERMS) + 3) + "|")
-    profiles = []
+    profiles, translations = [], []
+    starts = paper_grid()
     for name in args.controllers:
-        traj = rollout(load_controller(name, vehicle), paper_grid(), vehicle)
+        traj = rollout(load_controller(name, vehicle), starts, vehicle)
         profiles.append((name, profile(traj)))
+        translations.append((name, level_translation(traj, starts)))
         total = float(paper_return(traj, weights).mean())
         for phase, first in (("0-40 s", 0), ("7-40 s", HOLD_FROM_STEP)):
             terms = term_returns(traj, weights, first_step=first)
@@ -80,6 +98,13 @@ def main(argv: list[str]) -> int:
     for name, (theta, ez, trim) in profiles:
         print(row([name, " / ".join(f"{v:.2f}" for v in theta),
                    " / ".join(f"{v:.2f}" for v in ez), ", ".join(f"{v:.4f}" for v in trim)]))
+    times = ", ".join(f"{k * 0.05:g}" for k in TRANSLATION_STEPS)
+    print()
+    print(row(["controller (27 level starts)", "peak θ (rad)", "RMS θ (rad)",
+               f"mean ‖e_p‖ (m) at {times} s"]))
+    print("|---|---|---|---|")
+    for name, (peak, rms, distance) in translations:
+        print(row([name, f"{peak:.3f}", f"{rms:.3f}", " / ".join(f"{v:.2f}" for v in distance)]))
     return 0
 
 
