@@ -254,6 +254,9 @@ def build_callback(cfg: dict, out: Path, total: int, start_steps: int,
     return ProgressCSV()
 
 
+RUN_START_FILE = "run_start.json"  # the commit and seeding record a resume carries over
+
+
 def train(cfg: dict, out: Path, resume: bool = False) -> Path:
     from sb3_contrib import TQC
     from stable_baselines3 import SAC, TD3
@@ -317,6 +320,17 @@ def train(cfg: dict, out: Path, resume: bool = False) -> Path:
             pairs = demos.pairs()
             extra["demonstrations"]["wall_time_s"] = round(time.time() - t0, 1)
         demonstrations.regularise_actor(model, pairs, demo_cfg, cfg["seed"])
+    run_start = out / RUN_START_FILE
+    if resume and run_start.exists():
+        # meta.json describes the whole run: the commit it started from and its seeding
+        # record, with each resume's own commit listed after.
+        first = json.loads(run_start.read_text())
+        commit, extra = first["git_commit"], {**first["extra"], **extra}
+        extra["resumes"] = [*first.get("resumes", []),
+                            {"env_steps": start, "git_commit": git_commit()}]
+        run_start.write_text(json.dumps({**first, "resumes": extra["resumes"]}))
+    else:
+        run_start.write_text(json.dumps({"git_commit": commit, "extra": extra}))
     total = cfg["total_env_steps"]
     model.learn(total_timesteps=total - start,
                 callback=build_callback(cfg, out, total, start,

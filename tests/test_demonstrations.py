@@ -176,7 +176,13 @@ def test_seeded_training_runs_records_and_resumes(tmp_path, capsys):
     assert "DAgger 1" in capsys.readouterr().err
     assert train.main(["--config", str(path), "--out", str(out), "--no-ship", "--resume",
                        "--total-steps", "600"]) == 0
-    assert json.loads((out / "meta.json").read_text())["env_steps"] >= 600
+    resumed = json.loads((out / "meta.json").read_text())
+    assert resumed["env_steps"] >= 600
+    # The resumed run's meta still holds its seeding record and the commit it started
+    # from; the resume is listed with its own step and commit.
+    assert resumed["demonstrations"] == seeded
+    assert resumed["git_commit"] == meta["git_commit"]
+    assert [r["env_steps"] for r in resumed["resumes"]] == [400]
     # TD3 has no stochastic actor to clone into.
     bad = tmp_path / "bad.yaml"
     tiny_training_config(bad, algo="td3", demonstrations=DEMO_BLOCK)

@@ -12,7 +12,7 @@ learning_rate: 0.0003
 learning_rate_final: 0.0001   # linear ramp over total_env_steps
 buffer_size: 1000000
 learning_starts: 0         # no random-action phase: the cloned actor flies from the start
-gamma: 0.98
+gamma: 0.99                # a 5 s horizon, the length of the grid's transients (0.98: README, "Ablation")
 tau: 0.005
 net_arch: [256, 256]
 torch_threads: 1

@@ -17,7 +17,7 @@ env:
   reward: tqc-hp
   reward_scale: 0.1
   start_distribution: wide
-gamma: 0.98
+gamma: 0.99
 gradient_steps: 4
 learning_rate: 0.0003
 learning_rate_final: 0.0001
