@@ -58,9 +58,8 @@ def profile(traj) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 def level_translation(traj, starts: np.ndarray) -> tuple[float, float, np.ndarray]:
-    """Over the starts with zero roll, pitch and yaw: mean and RMS-over-time θ peak —
-    (mean per-episode max θ, mean per-episode RMS θ) — and mean ‖e_p‖ at
-    ``TRANSLATION_STEPS``."""
+    """Over the starts with zero roll, pitch and yaw: the mean per-episode peak θ, the
+    mean per-episode RMS θ, and the mean ‖e_p‖ at ``TRANSLATION_STEPS``."""
     level = np.flatnonzero(np.all(starts[:, 3:] == 0.0, axis=1))
     if level.size == 0:
         raise ValueError("no start with zero roll, pitch and yaw")
