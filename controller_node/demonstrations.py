@@ -37,9 +37,11 @@ training budget (their wall time is counted in meta.json):
    the critics' 3e-4 with ``bc_weight`` 2 the actor left the clone within 20 k env
    steps of being released and the policy fell from the clone's return to 4× worse).
 
-The demonstrator is the tuned PID, or with ``demonstrator_twist_limit_scale`` the tuned
-PID with its commanded-twist limit ν_max scaled (``demonstrator``; a slower, cheaper
-PID: ``tools/pid_speed_limit.py``).
+The demonstrator is the tuned PID, or the cascaded PID with the gains file
+``demonstrator_gains`` (a path relative to the repository root, e.g. the attitude-stiff
+``config/pid_demo_hp.yaml`` of ``tools/pid_demonstrator.py``), either with its
+commanded-twist limit ν_max × ``demonstrator_twist_limit_scale`` (``demonstrator``; a
+slower, cheaper PID: ``tools/pid_speed_limit.py``).
 
 The policy still maps the 20-dim observation to the 8 PWMs with no model of the
 thruster layout; what it knows of the layout it learned from the PID's flights.
@@ -52,17 +54,22 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from auvstack.config import Checker
+from pathlib import Path
+
+from auvstack.config import Checker, ConfigError
 from auvstack.vehicle import load_vehicle
 from controller_node import task
 from controller_node.controllers import PIDController
 from controller_node.env import AUVBatch, EnvConfig
-from controller_node.pid import PIDGains
+from controller_node.pid import TUNED_GAINS, PIDGains, load_gains
+
+ROOT = Path(__file__).resolve().parent.parent
 
 _REQUIRED = {"episodes_per_env", "dagger_iterations", "bc_steps", "bc_log_std",
              "actor_frozen_env_steps", "bc_weight", "bc_weight_until_env_steps"}
 _OPTIONAL = {"bc_learning_rate", "bc_batch_size", "seed_offset", "actor_learning_rate_scale",
-             "demonstrator_twist_limit_scale", "bc_saturation_weight"}
+             "demonstrator_twist_limit_scale", "bc_saturation_weight",
+             "demonstrator_gains"}
 SATURATED_ACTION = 0.98  # |a| at or past which a demonstrated thruster command is saturated
 
 
@@ -80,6 +87,7 @@ class DemoConfig:
     demonstrator_twist_limit_scale: float = 1.0  # the PID's ν_max × this (a slower PID)
     bc_batch_size: int = 256
     bc_saturation_weight: float = 0.0  # the saturation hinge of parts 2 and 3 (0: off)
+    demonstrator_gains: str | None = None  # PID gains file (repository-relative); None: tuned
     seed_offset: int = 1000  # the demonstrations' starts differ from the training envs'
 
     @classmethod
@@ -100,7 +108,19 @@ class DemoConfig:
         if "bc_saturation_weight" in raw:
             floats["bc_saturation_weight"] = checker.number(
                 raw["bc_saturation_weight"], "demonstrations.bc_saturation_weight", nonneg=True)
-        return cls(**ints, **floats)
+        extra = {}
+        if "demonstrator_gains" in raw:
+            src = raw["demonstrator_gains"]
+            if not isinstance(src, str) or not (ROOT / src).is_file():
+                checker.fail("demonstrations.demonstrator_gains",
+                             f"must name a PID gains YAML file (relative to the repository "
+                             f"root), got {src!r}")
+            try:
+                load_gains(ROOT / src)
+            except ConfigError as e:
+                checker.fail("demonstrations.demonstrator_gains", str(e))
+            extra["demonstrator_gains"] = src
+        return cls(**ints, **floats, **extra)
 
     def weight(self, env_steps: int) -> float:
         """w(t) of part 3; 0 once the linear ramp ends."""
@@ -139,9 +159,11 @@ class Demonstrations:
                                  "truncated")))
 
 
-def demonstrator(vehicle, twist_limit_scale: float = 1.0) -> PIDController:
-    """The tuned PID, its outer-loop output limit ν_max × ``twist_limit_scale``."""
-    controller = PIDController(vehicle)
+def demonstrator(vehicle, twist_limit_scale: float = 1.0,
+                 gains_path: str | Path = TUNED_GAINS) -> PIDController:
+    """The cascaded PID with the gains of ``gains_path`` (default the tuned ones), its
+    outer-loop output limit ν_max × ``twist_limit_scale``."""
+    controller = PIDController(vehicle, ROOT / gains_path)
     g = controller.pid.gains
     controller.pid.gains = PIDGains(
         dataclasses.replace(g.outer, output_limit=g.outer.output_limit * twist_limit_scale),
@@ -301,7 +323,8 @@ def seed_actor(model, env_config: EnvConfig, cfg: DemoConfig, seed: int,
     vehicle = load_vehicle(env_config.vehicle)
 
     def pid():
-        return demonstrator(vehicle, cfg.demonstrator_twist_limit_scale)
+        return demonstrator(vehicle, cfg.demonstrator_twist_limit_scale,
+                            cfg.demonstrator_gains or TUNED_GAINS)
 
     parts = [collect(env_config, n_envs, cfg.episodes_per_env, base, controller=pid())]
     info = {"pid_return_mean": float(parts[0].episode_returns().mean()), "dagger": []}
