@@ -122,6 +122,11 @@ class DemoConfig:
             extra["demonstrator_gains"] = src
         return cls(**ints, **floats, **extra)
 
+    def demonstrator(self, vehicle) -> PIDController:
+        """The PID this block demonstrates with (a fresh one: its integrators start at 0)."""
+        return demonstrator(vehicle, self.demonstrator_twist_limit_scale,
+                            self.demonstrator_gains or TUNED_GAINS)
+
     def weight(self, env_steps: int) -> float:
         """w(t) of part 3; 0 once the linear ramp ends."""
         if self.bc_weight_until_env_steps <= self.actor_frozen_env_steps:
@@ -322,11 +327,8 @@ def seed_actor(model, env_config: EnvConfig, cfg: DemoConfig, seed: int,
 
     vehicle = load_vehicle(env_config.vehicle)
 
-    def pid():
-        return demonstrator(vehicle, cfg.demonstrator_twist_limit_scale,
-                            cfg.demonstrator_gains or TUNED_GAINS)
-
-    parts = [collect(env_config, n_envs, cfg.episodes_per_env, base, controller=pid())]
+    parts = [collect(env_config, n_envs, cfg.episodes_per_env, base,
+                     controller=cfg.demonstrator(vehicle))]
     info = {"pid_return_mean": float(parts[0].episode_returns().mean()), "dagger": []}
     log(f"PID demonstrations: {parts[0].obs.shape[0] * n_envs} steps, "
         f"return {info['pid_return_mean']:.1f}")
@@ -335,7 +337,7 @@ def seed_actor(model, env_config: EnvConfig, cfg: DemoConfig, seed: int,
         row = {"iteration": it, "bc_mse": mse}
         if it < cfg.dagger_iterations:
             parts.append(collect(env_config, n_envs, cfg.episodes_per_env, base + 100 + it,
-                                 learner=learner, controller=pid()))
+                                 learner=learner, controller=cfg.demonstrator(vehicle)))
             row["learner_return_mean"] = float(parts[-1].episode_returns().mean())
         info["dagger"].append(row)
         log(f"DAgger {it}: action MSE {mse:.5f}"

@@ -223,3 +223,38 @@ def test_slower_demonstrator_scales_only_the_commanded_twist_limit():
     with pytest.raises(ConfigError, match="demonstrator_twist_limit_scale"):
         dm.DemoConfig.from_config({**DEMO_BLOCK, "demonstrator_twist_limit_scale": 0},
                                   Checker("x.yaml"))
+
+
+def test_demonstrator_gains_file_sets_the_demonstrating_pid(tmp_path):
+    import sys
+
+    from auvstack.vehicle import load_vehicle
+    from controller_node.pid import TUNED_GAINS, load_gains
+
+    sys.path.insert(0, str(dm.ROOT / "tools"))
+    import pid_demonstrator
+
+    vehicle = load_vehicle("mola")
+    cfg = dm.DemoConfig.from_config(
+        {**DEMO_BLOCK, "demonstrator_gains": "controller_node/config/pid_demo_hp.yaml"},
+        Checker("x.yaml"))
+    stiff = cfg.demonstrator(vehicle).pid.gains
+    # The committed file is what tools/pid_demonstrator.py writes from the tuned gains.
+    expected = pid_demonstrator.stiff_gains(load_gains(TUNED_GAINS))
+    np.testing.assert_allclose(stiff.as_vector(), expected.as_vector())
+    np.testing.assert_allclose(stiff.outer.output_limit, expected.outer.output_limit)
+    tuned = dm.DemoConfig.from_config(DEMO_BLOCK, Checker("x.yaml")).demonstrator(vehicle)
+    assert not np.allclose(stiff.as_vector(), tuned.pid.gains.as_vector())
+    # Scale and gains file compose: the file's ν_max × the scale.
+    both = dm.DemoConfig.from_config({**DEMO_BLOCK, "demonstrator_twist_limit_scale": 0.5,
+                                      "demonstrator_gains": cfg.demonstrator_gains},
+                                     Checker("x.yaml")).demonstrator(vehicle).pid.gains
+    np.testing.assert_allclose(both.outer.output_limit, 0.5 * stiff.outer.output_limit)
+    with pytest.raises(ConfigError, match="demonstrator_gains.*no_such.yaml"):
+        dm.DemoConfig.from_config({**DEMO_BLOCK, "demonstrator_gains": "no_such.yaml"},
+                                  Checker("x.yaml"))
+    bad = tmp_path / "bad_gains.yaml"
+    bad.write_text("outer: {kp: [1, 2]}\n")
+    with pytest.raises(ConfigError, match="demonstrator_gains.*bad_gains.yaml"):
+        dm.DemoConfig.from_config({**DEMO_BLOCK, "demonstrator_gains": str(bad)},
+                                  Checker("x.yaml"))
