@@ -51,12 +51,12 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
-from pathlib import Path
-
-from auvstack.config import Checker, ConfigError
+from auvstack.config import Checker
+from auvstack.errors import ConfigError
 from auvstack.vehicle import load_vehicle
 from controller_node import task
 from controller_node.controllers import PIDController
