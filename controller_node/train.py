@@ -234,8 +234,9 @@ def build_callback(cfg: dict, out: Path, total: int, start_steps: int,
                     normalizer.save(out / NORMALIZER_FILE)
                 # Wall time summed over resumes, so that meta.json reports the whole run.
                 wall_s = round(prior_wall_s + time.time() - self.t0, 1)
+                # The run's commit lives in RUN_START_FILE only.
                 (out / "checkpoint.json").write_text(json.dumps({
-                    "env_steps": steps, "wall_time_s": wall_s, "git_commit": commit}))
+                    "env_steps": steps, "wall_time_s": wall_s}))
                 # A weights-only snapshot per checkpoint: the learning curve on the 729
                 # grid (wall time to beat the PID) is measured from these.
                 policy_export.export(self.model, out / "snapshots" / f"policy_{steps}.safetensors",
@@ -255,6 +256,21 @@ def build_callback(cfg: dict, out: Path, total: int, start_steps: int,
 
 
 RUN_START_FILE = "run_start.json"  # the commit and seeding record a resume carries over
+
+
+def run_start_record(run_dir: Path) -> tuple[str, dict]:
+    """(commit the run started from, its seeding record and resumes) from RUN_START_FILE:
+    what meta.json holds besides the configuration, for ``train`` and
+    ``export_checkpoint`` alike."""
+    path = run_dir / RUN_START_FILE
+    if not path.exists():
+        raise ConfigError(f"{path}: missing (written when a run starts; is {run_dir} a "
+                          f"training run?)")
+    first = json.loads(path.read_text())
+    extra = dict(first["extra"])
+    if first.get("resumes"):
+        extra["resumes"] = first["resumes"]
+    return first["git_commit"], extra
 
 
 def train(cfg: dict, out: Path, resume: bool = False) -> Path:
@@ -324,11 +340,12 @@ def train(cfg: dict, out: Path, resume: bool = False) -> Path:
     if resume and run_start.exists():
         # meta.json describes the whole run: the commit it started from and its seeding
         # record, with each resume's own commit listed after.
-        first = json.loads(run_start.read_text())
-        commit, extra = first["git_commit"], {**first["extra"], **extra}
-        extra["resumes"] = [*first.get("resumes", []),
-                            {"env_steps": start, "git_commit": git_commit()}]
-        run_start.write_text(json.dumps({**first, "resumes": extra["resumes"]}))
+        commit, first_extra = run_start_record(out)
+        resumes = [*first_extra.pop("resumes", []),
+                   {"env_steps": start, "git_commit": git_commit()}]
+        run_start.write_text(json.dumps({"git_commit": commit, "extra": first_extra,
+                                         "resumes": resumes}))
+        extra = {**first_extra, **extra, "resumes": resumes}
     else:
         run_start.write_text(json.dumps({"git_commit": commit, "extra": extra}))
     total = cfg["total_env_steps"]
@@ -367,15 +384,15 @@ def export_checkpoint(cfg: dict, run_dir: Path) -> None:
                                        AUVVecEnv(1, EnvConfig(**cfg["env"])))
     ckpt_info = json.loads((run_dir / "checkpoint.json").read_text())
     steps = int(ckpt_info["env_steps"])
-    rows = list(csv.DictReader((run_dir / "progress.csv").open()))
-    wall = max(float(r["wall_s"]) for r in rows if int(r["env_steps"]) <= steps)
+    commit, extra = run_start_record(run_dir)
+    wall = float(ckpt_info["wall_time_s"])  # summed over resumes, as meta.json's
     with (run_dir / "progress.csv").open() as f:
         kept = [line for i, line in enumerate(f) if i == 0 or int(line.split(",")[0]) <= steps]
     (run_dir / "progress.csv").write_text("".join(kept))
     meta = {
         "name": cfg["name"], "algo": cfg["algo"], "config": {**cfg, "total_env_steps": steps},
         "seed": cfg["seed"], "env_steps": steps, "gradient_steps": int(model._n_updates),
-        "wall_time_s": round(wall, 1), "git_commit": ckpt_info.get("git_commit") or git_commit(),
+        "wall_time_s": round(wall, 1), "git_commit": commit, **extra,
         "stopped_at_checkpoint": True,
     }
     policy_export.export(model, run_dir / "policy.safetensors", meta, normalizer)

@@ -162,7 +162,9 @@ def test_bad_demonstrations_block_names_the_key(block, key):
         dm.DemoConfig.from_config(block, Checker("x.yaml"))
 
 
-def test_seeded_training_runs_records_and_resumes(tmp_path, capsys):
+def test_seeded_training_runs_records_and_resumes(tmp_path, capsys, monkeypatch):
+    checkout = {"commit": "at-start"}
+    monkeypatch.setattr(train, "git_commit", lambda: checkout["commit"])
     path = tmp_path / "seeded.yaml"
     tiny_training_config(path, total_env_steps=400, learning_starts=0, checkpoint_every=200,
                          ent_coef="auto_0.01", demonstrations=DEMO_BLOCK)
@@ -174,6 +176,7 @@ def test_seeded_training_runs_records_and_resumes(tmp_path, capsys):
     assert len(seeded["dagger"]) == 2 and seeded["wall_time_s"] <= meta["wall_time_s"]
     assert (out / "demonstrations.npz").exists()
     assert "DAgger 1" in capsys.readouterr().err
+    checkout["commit"] = "at-resume"  # a later checkout resumes the run
     assert train.main(["--config", str(path), "--out", str(out), "--no-ship", "--resume",
                        "--total-steps", "600"]) == 0
     resumed = json.loads((out / "meta.json").read_text())
@@ -181,8 +184,15 @@ def test_seeded_training_runs_records_and_resumes(tmp_path, capsys):
     # The resumed run's meta still holds its seeding record and the commit it started
     # from; the resume is listed with its own step and commit.
     assert resumed["demonstrations"] == seeded
-    assert resumed["git_commit"] == meta["git_commit"]
-    assert [r["env_steps"] for r in resumed["resumes"]] == [400]
+    assert meta["git_commit"] == resumed["git_commit"] == "at-start"
+    assert resumed["resumes"] == [{"env_steps": 400, "git_commit": "at-resume"}]
+    # A checkpoint exported as the run's policy (--ship-checkpoint) carries the same record.
+    checkout["commit"] = "at-export"
+    train.export_checkpoint(train.load_config(str(path)), out)
+    exported = json.loads((out / "meta.json").read_text())
+    assert exported["stopped_at_checkpoint"] and exported["git_commit"] == "at-start"
+    assert exported["demonstrations"] == seeded
+    assert exported["resumes"] == resumed["resumes"]
     # TD3 has no stochastic actor to clone into.
     bad = tmp_path / "bad.yaml"
     tiny_training_config(bad, algo="td3", demonstrations=DEMO_BLOCK)
