@@ -134,6 +134,12 @@ class ThrustInverse:
             max_reverse_n=float(r_thrust[0]),
         )
 
+    @classmethod
+    def at_supply(cls, supply_voltage: float) -> ThrustInverse:
+        """The inverse of the measured curve at ``supply_voltage`` (``load_table``): each
+        thruster's command range, for the allocator and the thrust-envelope tool alike."""
+        return cls.from_table(load_table(supply_voltage))
+
     def pwm(self, force_n: np.ndarray, zero_tolerance_n: float = 1e-9) -> np.ndarray:
         """PWM (µs, float) giving ``force_n`` in steady state; saturates at the table ends."""
         f = np.asarray(force_n, dtype=float)

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from auvstack.t200 import ThrustInverse, load_table
+from auvstack.t200 import ThrustInverse
 from auvstack.vehicle import Vehicle
 
 
@@ -26,7 +26,7 @@ class Allocator:
     def __init__(self, vehicle: Vehicle):
         self.T = vehicle.T
         self.T_pinv = np.linalg.pinv(self.T)
-        self.inverse = ThrustInverse.from_table(load_table(vehicle.supply_voltage))
+        self.inverse = ThrustInverse.at_supply(vehicle.supply_voltage)
         self.f_max = self.inverse.max_forward_n
         self.f_min = self.inverse.max_reverse_n  # negative
 

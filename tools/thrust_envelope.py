@@ -64,7 +64,7 @@ def main(argv: list[str]) -> int:
     parser.add_argument("--vehicle", default="mola")
     args = parser.parse_args(argv)
     vehicle = load_vehicle(args.vehicle)
-    inverse = t200.ThrustInverse.from_table(t200.load_table(vehicle.supply_voltage))
+    inverse = t200.ThrustInverse.at_supply(vehicle.supply_voltage)
     lo, hi = inverse.max_reverse_n, inverse.max_forward_n
     print(f"{vehicle.name}: {vehicle.num_thrusters} thrusters, each {lo:.1f} to {hi:.1f} N "
           f"at {vehicle.supply_voltage:g} V; largest pure force (N), no moment:")
