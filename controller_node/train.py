@@ -61,8 +61,7 @@ def load_config(path: str) -> dict:
         c.number(raw["target_entropy"], "target_entropy")
     for k in ("seed", "n_envs", "total_env_steps", "gradient_steps", "batch_size",
               "buffer_size", "learning_starts", "torch_threads", "checkpoint_every", "log_every"):
-        if not isinstance(raw[k], int) or raw[k] < 0:
-            c.fail(k, "must be a non-negative integer")
+        c.integer(raw[k], k)  # rejects booleans, which are ints to Python
     for k in ("learning_rate", "gamma", "tau"):
         c.number(raw[k], k, positive=True)
     for k in ("action_noise_std", "max_wall_time_s", "learning_rate_final"):

@@ -283,3 +283,16 @@ def test_target_entropy_reaches_sb3_and_a_bad_value_is_one_line(tmp_path, capsys
     assert train.main(["--config", str(path), "--no-ship"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "target_entropy" in err[0]
+
+
+@pytest.mark.parametrize("key, value", [("n_envs", True), ("batch_size", -1),
+                                        ("gradient_steps", 2.5), ("seed", "1")])
+def test_a_bad_integer_setting_is_one_line_naming_it(tmp_path, capsys, key, value):
+    """Booleans are ints to Python; `n_envs: true` must not train one environment."""
+    from controller_node import train
+
+    path = tmp_path / "i.yaml"
+    tiny_training_config(path, **{key: value})
+    assert train.main(["--config", str(path), "--no-ship"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and key in err[0]
