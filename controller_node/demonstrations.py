@@ -36,6 +36,9 @@ training budget (their wall time is counted in meta.json):
    rate can be a fraction ``actor_learning_rate_scale`` of the critics' (measured: at
    the critics' 3e-4 with ``bc_weight`` 2 the actor left the clone within 20 k env
    steps of being released and the policy fell from the clone's return to 4× worse).
+   With ``bc_q_filter`` the pull is kept only on the demonstrations whose action the
+   critics value above the actor's own, Q(s_d, a_d) > Q(s_d, π(s_d)) (the Q filter of
+   Nair et al. 2018): the actor is free where TQC already does better than the PID.
 
 The demonstrator is the tuned PID, or the cascaded PID with the gains file
 ``demonstrator_gains`` (a path relative to the repository root, e.g. the attitude-stiff
@@ -69,7 +72,7 @@ _REQUIRED = {"episodes_per_env", "dagger_iterations", "bc_steps", "bc_log_std",
              "actor_frozen_env_steps", "bc_weight", "bc_weight_until_env_steps"}
 _OPTIONAL = {"bc_learning_rate", "bc_batch_size", "seed_offset", "actor_learning_rate_scale",
              "demonstrator_twist_limit_scale", "bc_saturation_weight",
-             "demonstrator_gains"}
+             "demonstrator_gains", "bc_q_filter"}
 SATURATED_ACTION = 0.98  # |a| at or past which a demonstrated thruster command is saturated
 
 
@@ -88,6 +91,7 @@ class DemoConfig:
     bc_batch_size: int = 256
     bc_saturation_weight: float = 0.0  # the saturation hinge of parts 2 and 3 (0: off)
     demonstrator_gains: str | None = None  # PID gains file (repository-relative); None: tuned
+    bc_q_filter: bool = False  # part 3's pull only where Q(s, a_d) > Q(s, π(s))
     seed_offset: int = 1000  # the demonstrations' starts differ from the training envs'
 
     @classmethod
@@ -109,6 +113,10 @@ class DemoConfig:
             floats["bc_saturation_weight"] = checker.number(
                 raw["bc_saturation_weight"], "demonstrations.bc_saturation_weight", nonneg=True)
         extra = {}
+        if "bc_q_filter" in raw:
+            if not isinstance(raw["bc_q_filter"], bool):
+                checker.fail("demonstrations.bc_q_filter", "must be true or false")
+            extra["bc_q_filter"] = raw["bc_q_filter"]
         if "demonstrator_gains" in raw:
             src = raw["demonstrator_gains"]
             if not isinstance(src, str) or not (ROOT / src).is_file():
@@ -221,16 +229,19 @@ def fill_replay_buffer(buffer, demos: Demonstrations) -> None:
                    trunc.astype(np.float32), infos)
 
 
-def _bc_loss(actor, obs, action, log_std_target: float | None, saturation_weight: float = 0.0):
-    """‖tanh(μ) − a‖² (+ the saturation hinge, + the log σ pull) of parts 2 and 3."""
+def _bc_loss(actor, obs, action, log_std_target: float | None, saturation_weight: float = 0.0,
+             row_weight=None):
+    """‖tanh(μ) − a‖² (+ the saturation hinge, + the log σ pull) of parts 2 and 3; with
+    ``row_weight`` (batch,) each demonstration's terms are weighted (the Q filter)."""
     import torch as th
 
     mean, log_std, _ = actor.get_action_dist_params(obs)
-    loss = th.mean((th.tanh(mean) - action) ** 2)
+    rows = 1.0 if row_weight is None else row_weight[:, None]
+    loss = th.mean(rows * (th.tanh(mean) - action) ** 2)
     if saturation_weight > 0:
         saturated = (action.abs() >= SATURATED_ACTION).to(mean.dtype)
         shortfall = th.relu(float(np.arctanh(SATURATED_ACTION)) - th.sign(action) * mean)
-        loss = loss + saturation_weight * th.mean(saturated * shortfall ** 2)
+        loss = loss + saturation_weight * th.mean(rows * saturated * shortfall ** 2)
     if log_std_target is not None:
         loss = loss + 0.1 * th.mean((log_std - log_std_target) ** 2)
     return loss
@@ -255,6 +266,16 @@ def behaviour_clone(actor, demos: Demonstrations, cfg: DemoConfig, seed: int) ->
         return float(th.mean((actor(obs_t[idx], deterministic=True) - act_t[idx]) ** 2))
 
 
+def _mean_q(critic, obs, action):
+    """Q(s, a) as the mean over critics (and quantiles, for TQC): (batch,)."""
+    import torch as th
+
+    out = critic(obs, action)
+    if isinstance(out, tuple):  # SAC: one (batch, 1) tensor per critic
+        out = th.cat(out, dim=1)
+    return out.reshape(out.shape[0], -1).mean(dim=1)
+
+
 class DemoRegularisedOptimizer:
     """The actor's optimizer with part 3 of the module docstring added to each step.
 
@@ -266,11 +287,15 @@ class DemoRegularisedOptimizer:
     checkpoints) is the wrapped optimizer's."""
 
     def __init__(self, inner, actor, pairs: tuple[np.ndarray, np.ndarray], cfg: DemoConfig,
-                 clock, seed: int):
+                 clock, seed: int, critic=None):
         import torch as th
 
+        if cfg.bc_q_filter and critic is None:
+            raise ValueError("bc_q_filter needs the critic")
         self.inner = inner
         self.actor = actor
+        self.critic = critic
+        self.kept_fraction = float("nan")  # share of the last batch the Q filter kept
         self.obs, self.act = (th.as_tensor(x) for x in pairs)  # Demonstrations.pairs()
         self.cfg = cfg
         self.clock = clock  # () -> env steps so far (model.num_timesteps)
@@ -289,6 +314,19 @@ class DemoRegularisedOptimizer:
     def load_state_dict(self, state) -> None:
         self.inner.load_state_dict(state)
 
+    def q_filter(self, obs, act):
+        """1 where the critics value the demonstrated action above the actor's own
+        deterministic one, else 0 (Nair et al. 2018, eq. 7): the pull then acts only
+        where the demonstrator is still better by the critics' account."""
+        import torch as th
+
+        with th.no_grad():
+            own = self.actor(obs, deterministic=True)
+            keep = (_mean_q(self.critic, obs, act) > _mean_q(self.critic, obs, own)).to(
+                obs.dtype)
+        self.kept_fraction = float(keep.mean())
+        return keep
+
     def step(self, closure=None):
         import torch as th
 
@@ -298,8 +336,10 @@ class DemoRegularisedOptimizer:
         w = self.cfg.weight(t)
         if w > 0:
             idx = th.as_tensor(self.rng.integers(0, len(self.obs), self.cfg.bc_batch_size))
-            (w * _bc_loss(self.actor, self.obs[idx], self.act[idx], None,
-                          self.cfg.bc_saturation_weight)).backward()
+            obs, act = self.obs[idx], self.act[idx]
+            rows = self.q_filter(obs, act) if self.cfg.bc_q_filter else None
+            (w * _bc_loss(self.actor, obs, act, None, self.cfg.bc_saturation_weight,
+                          rows)).backward()
         scale = self.cfg.actor_learning_rate_scale
         lrs = [g["lr"] for g in self.inner.param_groups]
         for g in self.inner.param_groups:
@@ -365,4 +405,5 @@ def regularise_actor(model, pairs: tuple[np.ndarray, np.ndarray], cfg: DemoConfi
     """Part 3: wrap the actor's optimizer (``DemoRegularisedOptimizer``) around the
     (observation, PID action) pairs."""
     model.actor.optimizer = DemoRegularisedOptimizer(
-        model.actor.optimizer, model.actor, pairs, cfg, lambda: model.num_timesteps, seed)
+        model.actor.optimizer, model.actor, pairs, cfg, lambda: model.num_timesteps, seed,
+        critic=model.critic)
