@@ -1,5 +1,6 @@
-# TQC-HP (shipped, make train-hp): TQC seeded with the tuned PID's flights, 1 h on 2 CPU
-# cores, demonstrations included (controller_node/demonstrations.py; README, "TQC").
+# TQC-HP (shipped, make train-hp): TQC seeded with the flights of the attitude-stiff PID
+# (config/pid_demo_hp.yaml, tools/pid_demonstrator.py), 1 h on 2 CPU cores, demonstrations
+# included (controller_node/demonstrations.py; README, "TQC"). = ablation_seeded_stiff_bc3m_hp.yaml.
 name: tqc-hp
 algo: tqc
 seed: 1
@@ -12,7 +13,7 @@ learning_rate: 0.0003
 learning_rate_final: 0.0001   # linear ramp over total_env_steps
 buffer_size: 1000000
 learning_starts: 0         # no random-action phase: the cloned actor flies from the start
-gamma: 0.99                # a 5 s horizon, the length of the grid's transients (0.98: README, "Ablation")
+gamma: 0.99
 tau: 0.005
 net_arch: [256, 256]
 torch_threads: 1
@@ -31,7 +32,8 @@ demonstrations:
   actor_frozen_env_steps: 40000     # critics learn the clone's value first
   actor_learning_rate_scale: 0.1    # the actor moves at 3e-5 → 1e-5
   bc_weight: 20.0                   # w(t): 20 at release, falling linearly ...
-  bc_weight_until_env_steps: 1000000   # ... to 0 at 1 M env steps
+  bc_weight_until_env_steps: 3000000   # ... to 0 at 3 M env steps (≈ 17 when the hour ends)
+  demonstrator_gains: controller_node/config/pid_demo_hp.yaml  # attitude-stiff PID
 env:
   reward: tqc-hp
   reward_scale: 0.1        # constant positive rescaling of eq. 5 (keeps Q values O(100))
