@@ -316,7 +316,7 @@ class DemoRegularisedOptimizer:
 
     def q_filter(self, obs, act):
         """1 where the critics value the demonstrated action above the actor's own
-        deterministic one, else 0 (Nair et al. 2018, eq. 7): the pull then acts only
+        deterministic one, else 0 (the Q filter of Nair et al. 2018): the pull acts only
         where the demonstrator is still better by the critics' account."""
         import torch as th
 
