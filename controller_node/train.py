@@ -221,9 +221,13 @@ def build_callback(cfg: dict, out: Path, total: int, start_steps: int,
                 rate = done / max(1e-9, time.time() - self.t0)
                 eta = (total - steps) / max(rate, 1e-9)
                 mean = np.mean(self.rewards) if self.rewards else float("nan")
+                # The share of demonstrations the Q filter (bc_q_filter) kept last step.
+                kept = getattr(self.model.actor.optimizer, "kept_fraction", float("nan"))
                 sys.stderr.write(f"[{cfg['name']}] {steps}/{total} env steps "
                                  f"({100 * steps / total:.1f}%) {rate:.0f} steps/s "
-                                 f"ETA {eta / 60:.1f} min  reward(100) {mean:.1f}\n")
+                                 f"ETA {eta / 60:.1f} min  reward(100) {mean:.1f}"
+                                 + (f"  Q filter kept {100 * kept:.0f} %" if kept == kept
+                                    else "") + "\n")
                 sys.stderr.flush()
             if cfg["checkpoint_every"] and steps - self.last_ckpt >= cfg["checkpoint_every"]:
                 self.last_ckpt = steps

@@ -270,7 +270,8 @@ def test_demonstrator_gains_file_sets_the_demonstrating_pid(tmp_path):
                                   Checker("x.yaml"))
 
 
-def test_q_filter_keeps_the_pull_only_where_the_critics_prefer_the_demonstration(tmp_path):
+def test_q_filter_keeps_the_pull_only_where_the_critics_prefer_the_demonstration(tmp_path,
+                                                                                  capsys):
     import torch as th
 
     class Actor(th.nn.Module):  # the SB3 actor methods the regulariser uses
@@ -323,3 +324,4 @@ def test_q_filter_keeps_the_pull_only_where_the_critics_prefer_the_demonstration
     tiny_training_config(path, total_env_steps=400, learning_starts=0, checkpoint_every=0,
                          ent_coef="auto_0.01", demonstrations={**DEMO_BLOCK, "bc_q_filter": True})
     assert train.main(["--config", str(path), "--out", str(tmp_path / "run"), "--no-ship"]) == 0
+    assert "Q filter kept" in capsys.readouterr().err  # the progress line reports the share
