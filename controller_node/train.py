@@ -180,7 +180,7 @@ def make_model(cfg: dict, env, tensorboard_dir: str | None):
 
 
 def build_callback(cfg: dict, out: Path, total: int, start_steps: int,
-                   prior_wall_s: float = 0.0, normalizer=None, commit: str = "unknown"):
+                   prior_wall_s: float = 0.0, normalizer=None):
     from stable_baselines3.common.callbacks import BaseCallback
 
     class ProgressCSV(BaseCallback):
@@ -237,7 +237,7 @@ def build_callback(cfg: dict, out: Path, total: int, start_steps: int,
                     normalizer.save(out / NORMALIZER_FILE)
                 # Wall time summed over resumes, so that meta.json reports the whole run.
                 wall_s = round(prior_wall_s + time.time() - self.t0, 1)
-                # The run's commit lives in RUN_START_FILE only.
+                # No commit here: the run's commit lives in RUN_START_FILE only.
                 (out / "checkpoint.json").write_text(json.dumps({
                     "env_steps": steps, "wall_time_s": wall_s}))
                 # A weights-only snapshot per checkpoint: the learning curve on the 729
@@ -354,7 +354,7 @@ def train(cfg: dict, out: Path, resume: bool = False) -> Path:
     total = cfg["total_env_steps"]
     model.learn(total_timesteps=total - start,
                 callback=build_callback(cfg, out, total, start,
-                                        prior_wall + time.time() - t0, normalizer, commit),
+                                        prior_wall + time.time() - t0, normalizer),
                 reset_num_timesteps=not resume)
     wall = prior_wall + time.time() - t0
     model.save(out / "final_model.zip")
