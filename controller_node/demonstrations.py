@@ -62,11 +62,9 @@ from auvstack.config import Checker
 from auvstack.errors import ConfigError
 from auvstack.vehicle import load_vehicle
 from controller_node import task
-from controller_node.controllers import PIDController
+from controller_node.controllers import ROOT, PIDController
 from controller_node.env import AUVBatch, EnvConfig
 from controller_node.pid import TUNED_GAINS, PIDGains, load_gains
-
-ROOT = Path(__file__).resolve().parent.parent
 
 _REQUIRED = {"episodes_per_env", "dagger_iterations", "bc_steps", "bc_log_std",
              "actor_frozen_env_steps", "bc_weight", "bc_weight_until_env_steps"}

@@ -36,7 +36,6 @@ OUTER_ANGULAR_KP = 1.5
 OUTER_ANGULAR_RATE_LIMIT = 1.5
 INNER_ANGULAR_KP_KD = 2.0
 INNER_HEAVE_KP_KD = 2.0
-FIELDS = ("rmse_x", "rmse_y", "rmse_z", "rmse_theta", "settling_time_s", "mean_power_w")
 
 
 def stiff_gains(tuned: PIDGains) -> PIDGains:
@@ -60,6 +59,8 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--out", default=str(OUT))
     args = p.parse_args(argv)
+    from pid_speed_limit import metric_cells  # the same table cells as its ν_max table
+
     from controller_node.controllers import PIDController
     from evaluation.rollout import evaluate, paper_grid, rollout
     from power_monitor.model import PowerModel
@@ -76,9 +77,7 @@ def main(argv=None) -> int:
     for label, path in (("tuned", TUNED_GAINS), ("attitude-stiff", Path(args.out))):
         s = evaluate(rollout(PIDController(vehicle, path), paper_grid(), vehicle),
                      power).summary()
-        cells = " | ".join(f"{s[f][0]:.3f}" if f != "mean_power_w" else f"{s[f][0]:.0f}"
-                           for f in FIELDS)
-        print(f"| {label} | {s['settled']}/729 | {cells} |")
+        print(f"| {label} | {s['settled']}/729 | {metric_cells(s)} |")
     return 0
 
 

@@ -21,6 +21,12 @@ from power_monitor.model import PowerModel
 FIELDS = ("rmse_x", "rmse_y", "rmse_z", "rmse_theta", "settling_time_s", "mean_power_w")
 
 
+def metric_cells(summary: dict) -> str:
+    """Table II's metrics of ``EpisodeMetrics.summary()`` as table cells (W to 1 W)."""
+    return " | ".join(f"{summary[f][0]:.3f}" if f != "mean_power_w" else
+                      f"{summary[f][0]:.0f}" for f in FIELDS)
+
+
 def main(scales: list[float]) -> int:
     vehicle = load_vehicle("mola")
     power = PowerModel(vehicle.supply_voltage)
@@ -32,9 +38,7 @@ def main(scales: list[float]) -> int:
         s = evaluate(rollout(demonstrator(vehicle, scale), paper_grid(), vehicle),
                      power).summary()
         base_power = base_power or s["mean_power_w"][0]
-        cells = " | ".join(f"{s[f][0]:.3f}" if f != "mean_power_w" else f"{s[f][0]:.0f}"
-                           for f in FIELDS)
-        print(f"| {scale:g} | {s['settled']}/729 | {cells} | "
+        print(f"| {scale:g} | {s['settled']}/729 | {metric_cells(s)} | "
               f"{100 * (s['mean_power_w'][0] / base_power - 1):+.0f} % |")
     return 0
 
