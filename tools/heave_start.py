@@ -45,13 +45,15 @@ def main(names: list[str]) -> int:
     print("| controller | z RMSE, starts at the goal depth (m) | z RMSE, starts 2 m off (m) | "
           "mean \\|e_z\\| of those at " + ", ".join(f"{t:g}" for t in TIMES_S) + " s (m) |")
     print("|---|---|---|---|")
+    # The pure heave start is one of the grid's: its first command comes from the same rollout.
+    heave_index = int(np.flatnonzero(np.all(np.isclose(grid, PURE_HEAVE_START), axis=1))[0])
     firsts = []
     for name in names:
-        split = heave_split(rollout(load_controller(name, vehicle), grid, vehicle), grid)
+        traj = rollout(load_controller(name, vehicle), grid, vehicle)
+        split = heave_split(traj, grid)
         print(f"| {name} | {split['at_goal_depth']:.3f} | {split['offset_2m']:.3f} | "
               + " / ".join(f"{v:.2f}" for v in split["e_z_offset"]) + " |")
-        heave = rollout(load_controller(name, vehicle), PURE_HEAVE_START, vehicle)
-        firsts.append((name, np.asarray(heave.pwm)[0, 0]))
+        firsts.append((name, np.asarray(traj.pwm)[0, heave_index]))
     print("\n| controller | first-step PWM of thrusters 1-8 (µs), pure heave start |")
     print("|---|---|")
     for name, pwm in firsts:
