@@ -87,3 +87,11 @@ class Checker:
         if not isinstance(value, str) or not value:
             self.fail(key, f"expected a non-empty string, got {value!r}")
         return value
+
+    def repo_file(self, value: Any, key: str, root: Path, what: str) -> Path:
+        """``value`` names an existing file relative to ``root`` (the repository): the
+        config stays portable between clones, and a typo fails at load, not an hour in."""
+        if not isinstance(value, str) or not value or not (root / value).is_file():
+            self.fail(key, f"must name {what} (relative to the repository root) that exists, "
+                           f"got {value!r}")
+        return root / value

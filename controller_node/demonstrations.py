@@ -112,20 +112,15 @@ class DemoConfig:
                 raw["bc_saturation_weight"], "demonstrations.bc_saturation_weight", nonneg=True)
         extra = {}
         if "bc_q_filter" in raw:
-            if not isinstance(raw["bc_q_filter"], bool):
-                checker.fail("demonstrations.bc_q_filter", "must be true or false")
-            extra["bc_q_filter"] = raw["bc_q_filter"]
+            extra["bc_q_filter"] = checker.boolean(raw["bc_q_filter"], "demonstrations.bc_q_filter")
         if "demonstrator_gains" in raw:
-            src = raw["demonstrator_gains"]
-            if not isinstance(src, str) or not (ROOT / src).is_file():
-                checker.fail("demonstrations.demonstrator_gains",
-                             f"must name a PID gains YAML file (relative to the repository "
-                             f"root), got {src!r}")
+            key = "demonstrations.demonstrator_gains"
+            path = checker.repo_file(raw["demonstrator_gains"], key, ROOT, "a PID gains YAML file")
             try:
-                load_gains(ROOT / src)
+                load_gains(path)
             except ConfigError as e:
-                checker.fail("demonstrations.demonstrator_gains", str(e))
-            extra["demonstrator_gains"] = src
+                checker.fail(key, str(e))
+            extra["demonstrator_gains"] = raw["demonstrator_gains"]
         return cls(**ints, **floats, **extra)
 
     def demonstrator(self, vehicle) -> PIDController:

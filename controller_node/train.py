@@ -74,10 +74,7 @@ def load_config(path: str) -> dict:
     if not isinstance(raw.get("normalize_observations", False), bool):
         c.fail("normalize_observations", "must be true or false")
     if "init_from" in raw:
-        src = raw["init_from"]
-        if not isinstance(src, str) or not (ROOT / src).is_file():
-            c.fail("init_from", f"must name an SB3 checkpoint .zip (relative to the repository "
-                                f"root) that exists, got {src!r}")
+        c.repo_file(raw["init_from"], "init_from", ROOT, "an SB3 checkpoint .zip")
     if "demonstrations" in raw:
         from controller_node.demonstrations import DemoConfig
 
