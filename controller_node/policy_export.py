@@ -61,6 +61,21 @@ def export(model, path: str | Path, metadata: dict, obs_normalizer=None) -> Path
     return path
 
 
+def restamp(src: str | Path, dest: str | Path, metadata: dict) -> Path:
+    """Copy the policy file ``src`` to ``dest`` with ``metadata`` in place of its own
+    (the tensors, format and clip_obs stay): a checkpoint's snapshot shipped as a policy
+    carries the whole run's record, as a final export does."""
+    MLPPolicy.load(src)  # a corrupt or foreign file fails here, naming it
+    from safetensors import safe_open
+
+    with safe_open(str(src), framework="numpy") as f:
+        meta = dict(f.metadata())
+    meta["metadata"] = json.dumps(metadata, sort_keys=True)
+    Path(dest).parent.mkdir(parents=True, exist_ok=True)
+    save_file(load_file(str(src)), str(dest), metadata=meta)
+    return Path(dest)
+
+
 class MLPPolicy:
     """A deterministic policy: obs (N, 20) -> action (N, 8) in [-1, 1], numpy only."""
 

@@ -368,6 +368,25 @@ def train(cfg: dict, out: Path, resume: bool = False) -> Path:
     return out
 
 
+def _stopped_run_meta(cfg: dict, run_dir: Path, steps: int, gradient_steps: int,
+                      wall_s: float) -> dict:
+    """meta.json of a run as if training had stopped at ``steps``: the run's commit and
+    seeding record (RUN_START_FILE), its config with that step count."""
+    commit, extra = run_start_record(run_dir)
+    return {
+        "name": cfg["name"], "algo": cfg["algo"], "config": {**cfg, "total_env_steps": steps},
+        "seed": cfg["seed"], "env_steps": steps, "gradient_steps": gradient_steps,
+        "wall_time_s": round(wall_s, 1), "git_commit": commit, **extra,
+    }
+
+
+def _progress_until(run_dir: Path, steps: int) -> str:
+    """progress.csv of ``run_dir`` cut at ``steps`` (the header kept)."""
+    with (run_dir / "progress.csv").open() as f:
+        return "".join(line for i, line in enumerate(f)
+                       if i == 0 or int(line.split(",")[0]) <= steps)
+
+
 def export_checkpoint(cfg: dict, run_dir: Path) -> None:
     """Export a run's latest checkpoint as if training had stopped there (meta.json +
     policy.safetensors), e.g. when the wall-time budget ends before total_env_steps."""
@@ -384,35 +403,61 @@ def export_checkpoint(cfg: dict, run_dir: Path) -> None:
                                        AUVVecEnv(1, EnvConfig(**cfg["env"])))
     ckpt_info = json.loads((run_dir / "checkpoint.json").read_text())
     steps = int(ckpt_info["env_steps"])
-    commit, extra = run_start_record(run_dir)
-    wall = float(ckpt_info["wall_time_s"])  # summed over resumes, as meta.json's
-    with (run_dir / "progress.csv").open() as f:
-        kept = [line for i, line in enumerate(f) if i == 0 or int(line.split(",")[0]) <= steps]
-    (run_dir / "progress.csv").write_text("".join(kept))
-    meta = {
-        "name": cfg["name"], "algo": cfg["algo"], "config": {**cfg, "total_env_steps": steps},
-        "seed": cfg["seed"], "env_steps": steps, "gradient_steps": int(model._n_updates),
-        "wall_time_s": round(wall, 1), "git_commit": commit, **extra,
-        "stopped_at_checkpoint": True,
-    }
+    (run_dir / "progress.csv").write_text(_progress_until(run_dir, steps))
+    # wall time summed over resumes, as meta.json's
+    meta = {**_stopped_run_meta(cfg, run_dir, steps, int(model._n_updates),
+                                float(ckpt_info["wall_time_s"])),
+            "stopped_at_checkpoint": True}
     policy_export.export(model, run_dir / "policy.safetensors", meta, normalizer)
     (run_dir / "meta.json").write_text(json.dumps(meta, indent=2, sort_keys=True))
 
 
-def ship(run_dir: Path, models_dir: Path = ROOT / "models", name: str | None = None) -> Path:
+def snapshot_gradient_steps(cfg: dict, steps: int) -> int:
+    """Gradient steps taken when the snapshot at ``steps`` was written. SB3 trains
+    ``gradient_steps`` times after each batched step once past ``learning_starts``, and
+    the checkpoint callback runs before that step's training."""
+    batched_steps = (steps - cfg["learning_starts"]) // cfg["n_envs"]
+    return max(0, batched_steps - 1) * cfg["gradient_steps"]
+
+
+def ship(run_dir: Path, models_dir: Path = ROOT / "models", name: str | None = None,
+         snapshot: int | None = None, cfg: dict | None = None) -> Path:
     """Copy a finished run's weights-only policy, metadata, config and curve into models/;
     ``name`` ships it as another policy (e.g. a fine-tuning stage as ``tqc-ea``), keeping
-    the run's own name in meta.json as ``run_name``."""
+    the run's own name in meta.json as ``run_name``. ``snapshot`` (env steps) ships the
+    run's snapshot from that checkpoint instead, as if training had stopped there; ``cfg``
+    (the run's configuration) is then required, as the run may not have finished."""
     import shutil
 
-    meta = json.loads((run_dir / "meta.json").read_text())
+    if snapshot is None:
+        meta = json.loads((run_dir / "meta.json").read_text())
+        policy_src, progress = run_dir / "policy.safetensors", None
+    else:
+        if cfg is None:
+            raise ConfigError("ship(snapshot=...) needs the run's configuration")
+        policy_src = run_dir / "snapshots" / f"policy_{snapshot}.safetensors"
+        if not policy_src.is_file():
+            have = sorted(int(p.stem.split("_")[1])
+                          for p in (run_dir / "snapshots").glob("policy_*.safetensors"))
+            raise ConfigError(f"no snapshot at {snapshot} env steps (snapshots: {have})",
+                              source=str(run_dir))
+        snap = policy_export.MLPPolicy.load(policy_src).metadata
+        meta = {**_stopped_run_meta(cfg, run_dir, snapshot,
+                                    snapshot_gradient_steps(cfg, snapshot),
+                                    float(snap["wall_time_s"])),
+                "stopped_at_snapshot": True}
+        progress = _progress_until(run_dir, snapshot)
     if name and name != meta["name"]:
         meta = {**meta, "run_name": meta["name"], "name": name,
                 "config": {**meta["config"], "name": name}}
     dest = models_dir / meta["name"].replace("-", "_")
     dest.mkdir(parents=True, exist_ok=True)
-    for f in ("policy.safetensors", "progress.csv"):
-        shutil.copy2(run_dir / f, dest / f)
+    if progress is None:
+        for f in ("policy.safetensors", "progress.csv"):
+            shutil.copy2(run_dir / f, dest / f)
+    else:
+        policy_export.restamp(policy_src, dest / "policy.safetensors", meta)
+        (dest / "progress.csv").write_text(progress)
     (dest / "meta.json").write_text(json.dumps(meta, indent=2, sort_keys=True))
     import yaml
 
@@ -430,6 +475,11 @@ def main(argv: list[str] | None = None) -> int:
                         help="do not copy the result into models/ (the shipped policies)")
     parser.add_argument("--ship-checkpoint", action="store_true",
                         help="no training: export and ship the run's latest checkpoint")
+    parser.add_argument("--ship-snapshot", type=int, default=None, metavar="ENV_STEPS",
+                        help="no training: ship the run's snapshot from that checkpoint")
+    parser.add_argument("--ship-as", default=None, metavar="NAME",
+                        help="with --ship-checkpoint / --ship-snapshot: ship under this "
+                             "policy name (e.g. tqc-hp) instead of the run's")
     args = parser.parse_args(argv)
 
     def body():
@@ -439,9 +489,15 @@ def main(argv: list[str] | None = None) -> int:
                 raise ConfigError("--total-steps must be positive")
             cfg["total_env_steps"] = args.total_steps
         out = Path(args.out) if args.out else ROOT / "runs" / cfg["name"]
+        if args.ship_checkpoint and args.ship_snapshot is not None:
+            raise ConfigError("--ship-checkpoint and --ship-snapshot: choose one")
         if args.ship_checkpoint:
             export_checkpoint(cfg, out)
-            print(f"shipped checkpoint to {ship(out)}")
+            print(f"shipped checkpoint to {ship(out, name=args.ship_as)}")
+            return 0
+        if args.ship_snapshot is not None:
+            dest = ship(out, name=args.ship_as, snapshot=args.ship_snapshot, cfg=cfg)
+            print(f"shipped the snapshot at {args.ship_snapshot} env steps to {dest}")
             return 0
         train(cfg, out, args.resume)
         print(f"trained {cfg['name']}: {out / 'policy.safetensors'}")

@@ -130,6 +130,45 @@ def test_training_checkpoints_and_resumes(tmp_path):
     assert snaps and MLPPolicy.load(snaps[0]).metadata["name"] == "resume-test"
 
 
+def test_a_snapshot_ships_as_if_training_had_stopped_there(tmp_path, capsys):
+    """--ship-snapshot N: the shipped policy acts as the snapshot does, and its meta.json
+    (also inside the policy file) has the run's commit, the snapshot's step count, wall
+    time and gradient steps (those of the checkpoint written with it), and the curve up to N."""
+    import json
+
+    from sb3_contrib import TQC
+
+    from controller_node import train
+
+    path = tmp_path / "cfg.yaml"
+    tiny_training_config(path, total_env_steps=2000, learning_starts=200,
+                         checkpoint_every=800, name="snap-test")
+    out = tmp_path / "run"
+    assert train.main(["--config", str(path), "--out", str(out), "--no-ship"]) == 0
+    ckpt = json.loads((out / "checkpoint.json").read_text())
+    n = ckpt["env_steps"]
+    cfg = train.load_config(str(path))
+    dest = train.ship(out, tmp_path / "models", name="tqc-hp", snapshot=n, cfg=cfg)
+    meta = json.loads((dest / "meta.json").read_text())
+    shipped = MLPPolicy.load(dest / "policy.safetensors")
+    assert shipped.metadata == meta and meta["stopped_at_snapshot"]
+    assert meta["env_steps"] == meta["config"]["total_env_steps"] == n < 2000
+    assert meta["name"] == "tqc-hp" and meta["run_name"] == "snap-test"
+    run_start = json.loads((out / "run_start.json").read_text())
+    assert meta["git_commit"] == run_start["git_commit"]
+    assert meta["wall_time_s"] == ckpt["wall_time_s"]
+    assert meta["gradient_steps"] == TQC.load(out / "checkpoint.zip", device="cpu")._n_updates
+    obs = np.random.default_rng(3).uniform(-1, 1, (100, 20))
+    snap = MLPPolicy.load(out / "snapshots" / f"policy_{n}.safetensors")
+    np.testing.assert_array_equal(shipped(obs), snap(obs))
+    curve = np.genfromtxt(dest / "progress.csv", delimiter=",", names=True)["env_steps"]
+    assert curve.max() <= n
+    capsys.readouterr()
+    assert train.main(["--config", str(path), "--out", str(out), "--ship-snapshot", "123"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "123" in err[0] and str(n) in err[0]
+
+
 def test_wall_time_budget_stops_training_early(tmp_path, monkeypatch):
     """max_wall_time_s stops the run early; meta.json records the commit the run started
     from, not the one checked out when it ended (a run of an hour outlives commits)."""
