@@ -29,6 +29,21 @@ def paper_grid() -> np.ndarray:
     return np.array(list(itertools.product(xs, xs, zs, angles, angles, angles)))
 
 
+VALIDATION_SEED = 2026  # none of the training seeds (1-3) nor the grid's
+
+
+def validation_grid(seed: int = VALIDATION_SEED) -> np.ndarray:
+    """The 729 grid's starts, each moved by a uniform offset: ±1 m in x and y, ±0.5 m in
+    z (then clipped to the grid's 2-6 m) and ±0.2 rad in roll, pitch and yaw. Starts like
+    the grid's but not its own, to choose among a run's snapshots without choosing on
+    the grid that reports them."""
+    rng = np.random.default_rng(seed)
+    half_width = np.array([1.0, 1.0, 0.5, 0.2, 0.2, 0.2])
+    starts = paper_grid() + rng.uniform(-1.0, 1.0, (729, 6)) * half_width
+    starts[:, 2] = np.clip(starts[:, 2], 2.0, 6.0)
+    return starts
+
+
 def fig3_index() -> int:
     grid = paper_grid()
     return int(np.flatnonzero(np.all(np.isclose(grid, FIG3_START), axis=1))[0])

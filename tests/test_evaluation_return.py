@@ -92,3 +92,18 @@ def test_curve_tables_a_run_against_the_pid(tmp_path):
     steps = MLPPolicy.load(shipped).metadata["env_steps"]
     assert lines[3].startswith(f"| policy_400000 | {steps} |") and "/729 |" in lines[3]
     assert "-231 / -260" in lines[2]  # the PID on the paper's reward (README)
+
+
+def test_validation_starts_are_the_grids_moved_within_their_bounds():
+    """rollout.validation_grid: every grid start moved (none left on the grid), by at most
+    ±1 m in x, y, ±0.5 m in z (kept in 2-6 m), ±0.2 rad in each angle; seeded."""
+    from evaluation.rollout import paper_grid, validation_grid
+
+    grid, moved = paper_grid(), validation_grid()
+    offset = np.abs(moved - grid)
+    assert moved.shape == (729, 6)
+    assert np.all(offset <= [1.0, 1.0, 0.5, 0.2, 0.2, 0.2])
+    assert np.all(offset[:, [0, 1, 3, 4, 5]] > 0)
+    assert moved[:, 2].min() >= 2.0 and moved[:, 2].max() <= 6.0
+    np.testing.assert_array_equal(moved, validation_grid())
+    assert not np.array_equal(moved, validation_grid(seed=1))
