@@ -67,9 +67,16 @@ def load_config(path: str) -> dict:
     for k in ("action_noise_std", "max_wall_time_s", "learning_rate_final"):
         if k in raw:
             c.number(raw[k], k, positive=True)
-    if not isinstance(raw["net_arch"], list) or not all(isinstance(x, int) and x > 0
-                                                        for x in raw["net_arch"]):
-        c.fail("net_arch", "must be a list of positive layer widths")
+    def widths(value) -> bool:
+        return isinstance(value, list) and all(
+            isinstance(x, int) and not isinstance(x, bool) and x > 0 for x in value)
+
+    arch = raw["net_arch"]
+    # a list: actor and critics alike; {pi: [...], qf: [...]}: SB3's separate widths
+    if not (widths(arch) or (isinstance(arch, dict) and set(arch) == {"pi", "qf"}
+                             and widths(arch["pi"]) and widths(arch["qf"]))):
+        c.fail("net_arch", "must be a list of positive layer widths, or {pi: [...], qf: "
+                           "[...]} for the actor's and the critics' own")
     c.keys(raw["env"], "env", set(), _ENV_KEYS)
     if not isinstance(raw.get("normalize_observations", False), bool):
         c.fail("normalize_observations", "must be true or false")
@@ -141,6 +148,13 @@ def learning_rate_schedule(cfg: dict):
     return lambda remaining: final + (start - final) * remaining
 
 
+def net_arch(cfg: dict) -> list | dict:
+    """SB3's ``net_arch``: one list for actor and critics, or {pi, qf} for each its own."""
+    arch = cfg["net_arch"]
+    return ({"pi": list(arch["pi"]), "qf": list(arch["qf"])} if isinstance(arch, dict)
+            else list(arch))
+
+
 def make_model(cfg: dict, env, tensorboard_dir: str | None):
     import torch
     from sb3_contrib import TQC
@@ -152,7 +166,7 @@ def make_model(cfg: dict, env, tensorboard_dir: str | None):
         learning_starts=cfg["learning_starts"], batch_size=cfg["batch_size"],
         tau=cfg["tau"], gamma=cfg["gamma"], train_freq=1, gradient_steps=cfg["gradient_steps"],
         n_steps=cfg.get("n_steps", 1),  # n-step TD targets (SB3's NStepReplayBuffer)
-        policy_kwargs=dict(net_arch=list(cfg["net_arch"])), seed=cfg["seed"], verbose=0,
+        policy_kwargs=dict(net_arch=net_arch(cfg)), seed=cfg["seed"], verbose=0,
         tensorboard_log=tensorboard_dir, device="cpu",
     )
     # the automatic α (Haarnoja et al. 2018) drives the policy's entropy to target_entropy

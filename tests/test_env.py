@@ -335,3 +335,23 @@ def test_a_bad_integer_setting_is_one_line_naming_it(tmp_path, capsys, key, valu
     assert train.main(["--config", str(path), "--no-ship"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and key in err[0]
+
+
+def test_actor_and_critics_can_have_their_own_widths(tmp_path, capsys):
+    """net_arch {pi, qf}: the actor gets pi's layers and the critics qf's (SB3's dict), the
+    export carries the actor's; any other shape is one line naming net_arch."""
+    from controller_node import train
+    from controller_node.policy_export import actor_layers
+
+    path = tmp_path / "w.yaml"
+    tiny_training_config(path, net_arch={"pi": [24, 12], "qf": [16, 16]})
+    cfg = train.load_config(str(path))
+    model = train.make_model(cfg, AUVVecEnv(cfg["n_envs"], EnvConfig(**cfg["env"])), None)
+    assert [w.shape for w, _ in actor_layers(model)] == [(24, 20), (12, 24), (8, 12)]
+    critic = model.critic.qf0
+    assert [m.out_features for m in critic if hasattr(m, "out_features")] == [16, 16, 5]
+    for bad in ({"pi": [24]}, {"pi": [24], "qf": [True]}, [16, 0]):
+        tiny_training_config(path, net_arch=bad)
+        assert train.main(["--config", str(path), "--no-ship"]) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and "net_arch" in err[0]
