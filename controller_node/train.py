@@ -492,8 +492,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--ship-snapshot", type=int, default=None, metavar="ENV_STEPS",
                         help="no training: ship the run's snapshot from that checkpoint")
     parser.add_argument("--ship-as", default=None, metavar="NAME",
-                        help="with --ship-checkpoint / --ship-snapshot: ship under this "
-                             "policy name (e.g. tqc-hp) instead of the run's")
+                        help="ship under this policy name (e.g. tqc-hp) instead of the run's")
     args = parser.parse_args(argv)
 
     def body():
@@ -516,7 +515,7 @@ def main(argv: list[str] | None = None) -> int:
         train(cfg, out, args.resume)
         print(f"trained {cfg['name']}: {out / 'policy.safetensors'}")
         if not args.no_ship:
-            print(f"shipped to {ship(out)}")
+            print(f"shipped to {ship(out, name=args.ship_as)}")
 
     return run_main("controller_node.train", body)
 

@@ -29,7 +29,7 @@ def paper_grid() -> np.ndarray:
     return np.array(list(itertools.product(xs, xs, zs, angles, angles, angles)))
 
 
-VALIDATION_SEED = 2026  # none of the training seeds (1-3) nor the grid's
+VALIDATION_SEED = 2026  # its own generator: no training run draws from it
 
 
 def validation_grid(seed: int = VALIDATION_SEED) -> np.ndarray:
