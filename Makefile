@@ -58,6 +58,9 @@ bench: bench-sim bench-power bench-controller
 bench-sim: $(STAMP)
 	$(RUN) $(PY) bench/bench_sim.py
 
+# the shipped policies (models/), measured beside the PID as the README's table has them
+BENCH_POLICIES ?= tqc-hp tqc-ea
+
 bench-controller: $(STAMP)
 	$(RUN) $(PY) bench/bench_controller.py pid $(BENCH_POLICIES)
 

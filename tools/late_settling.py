@@ -11,7 +11,8 @@ not hold it still gets a late t_s, or none. For each controller this prints
 
 1. how many of the 729 episodes settle after ``LATE_S`` or never, and over all episodes
    the 99th percentile and the largest of each episode's peak ‖e_p‖ and θ in the last
-   ``HOLD_WINDOW_S`` (the hold);
+   ``HOLD_WINDOW_S`` (the hold), and the mean depth error e_z over the hold (NED: < 0
+   is above the goal; a policy has no integrator to take out a steady offset);
 2. the worst of those late episodes: start, t_s, the last time an error was outside its
    band, the hold's peak errors and the errors at 40 s. A hold whose peak θ leaves
    0.15 rad long after the transient, with a small position error, is an attitude
@@ -47,7 +48,9 @@ def hold_report(traj) -> dict:
                         outside.shape[0] - 1 - np.argmax(outside[::-1], axis=0), -1)
     late = np.flatnonzero(~np.isfinite(t_s) | (t_s > LATE_S))
     late = late[np.argsort(-last_out[late], kind="stable")]
+    hold_e_z = np.asarray(traj.pos_err)[hold, :, 2].mean(axis=0)
     return {"t_s": t_s, "late": late, "peak_e_p": peak_e_p, "peak_theta": peak_theta,
+            "hold_e_z": hold_e_z,
             "last_out_s": last_out * CONTROL_PERIOD_S, "end_e_p": e_p[-1],
             "end_theta": theta[-1]}
 
@@ -58,12 +61,13 @@ def main(names: list[str]) -> int:
     reports = {name: hold_report(rollout(load_controller(name, vehicle), grid, vehicle))
                for name in names}
     print(f"| controller | settled after {LATE_S:g} s or never | hold (last {HOLD_WINDOW_S:g} s): "
-          "peak ‖e_p‖ p99 / max (m) | peak θ p99 / max (rad) |")
-    print("|---|---|---|---|")
+          "peak ‖e_p‖ p99 / max (m) | peak θ p99 / max (rad) | mean e_z (m) |")
+    print("|---|---|---|---|---|")
     for name, r in reports.items():
         print(f"| {name} | {len(r['late'])}/{len(grid)} | "
               f"{np.percentile(r['peak_e_p'], 99):.3f} / {r['peak_e_p'].max():.3f} | "
-              f"{np.percentile(r['peak_theta'], 99):.3f} / {r['peak_theta'].max():.3f} |")
+              f"{np.percentile(r['peak_theta'], 99):.3f} / {r['peak_theta'].max():.3f} | "
+              f"{r['hold_e_z'].mean():+.4f} |")
     for name, r in reports.items():
         if not len(r["late"]):
             continue

@@ -1,6 +1,7 @@
 # TQC-HP (shipped, make train-hp): TQC seeded with the flights of the attitude-stiff PID
-# (config/pid_demo_hp.yaml, tools/pid_demonstrator.py), 1 h on 2 CPU cores, demonstrations
-# included (controller_node/demonstrations.py; README, "TQC"). = ablation_seeded_stiff_bc3m_hp.yaml.
+# (config/pid_demo_hp.yaml, tools/pid_demonstrator.py), 16 DAgger iterations, the saturation
+# hinge and a [400, 300] actor; 1 h on 2 CPU cores, demonstrations included
+# (controller_node/demonstrations.py; README, "TQC"). = ablation_seeded_stiff_d16_sat_pi400_hp.yaml.
 name: tqc-hp
 algo: tqc
 seed: 1
@@ -15,7 +16,7 @@ buffer_size: 1000000
 learning_starts: 0         # no random-action phase: the cloned actor flies from the start
 gamma: 0.99
 tau: 0.005
-net_arch: [256, 256]
+net_arch: {pi: [400, 300], qf: [256, 256]}
 torch_threads: 1
 checkpoint_every: 20000
 log_every: 10000
@@ -26,13 +27,14 @@ n_steps: 8                 # 8-step TD targets (0.4 s of reward before bootstrap
 ent_coef: auto_0.01        # SB3's α = 1 start would swamp Q ~ -15 of a near-PID policy
 demonstrations:
   episodes_per_env: 2      # 16 envs x 2 x 800 steps per flight set
-  dagger_iterations: 8
+  dagger_iterations: 16
   bc_steps: 4000
   bc_log_std: -2.0         # exploration σ ≈ 0.14 around the cloned action
   actor_frozen_env_steps: 40000     # critics learn the clone's value first
   actor_learning_rate_scale: 0.1    # the actor moves at 3e-5 → 1e-5
   bc_weight: 20.0                   # w(t): 20 at release, falling linearly ...
-  bc_weight_until_env_steps: 3000000   # ... to 0 at 3 M env steps (≈ 17 when the hour ends)
+  bc_weight_until_env_steps: 3000000   # ... to 0 at 3 M env steps
+  bc_saturation_weight: 1.0
   demonstrator_gains: controller_node/config/pid_demo_hp.yaml  # attitude-stiff PID
 env:
   reward: tqc-hp

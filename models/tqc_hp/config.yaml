@@ -6,10 +6,11 @@ demonstrations:
   actor_frozen_env_steps: 40000
   actor_learning_rate_scale: 0.1
   bc_log_std: -2.0
+  bc_saturation_weight: 1.0
   bc_steps: 4000
   bc_weight: 20.0
   bc_weight_until_env_steps: 3000000
-  dagger_iterations: 8
+  dagger_iterations: 16
   demonstrator_gains: controller_node/config/pid_demo_hp.yaml
   episodes_per_env: 2
 ent_coef: auto_0.01
@@ -31,8 +32,12 @@ n_quantiles: 25
 n_steps: 8
 name: tqc-hp
 net_arch:
-- 256
-- 256
+  pi:
+  - 400
+  - 300
+  qf:
+  - 256
+  - 256
 seed: 1
 tau: 0.005
 top_quantiles_to_drop_per_net: 5
