@@ -59,19 +59,25 @@ class EpisodeMetrics:
         return out
 
 
+def last_outside_index(pos_err_norm: np.ndarray, theta: np.ndarray,
+                       position_band: float = POSITION_BAND_M,
+                       attitude_band: float = ATTITUDE_BAND_RAD) -> np.ndarray:
+    """Per episode, the index of the last sample outside either band (-1: never outside);
+    inputs (K, N)."""
+    outside = ~((pos_err_norm <= position_band) & (theta <= attitude_band))
+    K = outside.shape[0]
+    return np.where(outside.any(axis=0), K - 1 - np.argmax(outside[::-1], axis=0), -1)
+
+
 def settling_time(pos_err_norm: np.ndarray, theta: np.ndarray, dt: float,
                   position_band: float = POSITION_BAND_M,
                   attitude_band: float = ATTITUDE_BAND_RAD) -> np.ndarray:
     """t_s per episode (module docstring); inputs (K, N), NaN where unsettled."""
-    inside = (pos_err_norm <= position_band) & (theta <= attitude_band)
-    K = inside.shape[0]
-    # Index of the last sample outside the bands; settled from the next one on.
-    outside = ~inside
-    any_out = outside.any(axis=0)
-    last_out = K - 1 - np.argmax(outside[::-1], axis=0)
-    first_in_for_good = np.where(any_out, last_out + 1, 0)
+    # settled from the sample after the last one outside the bands
+    first_in_for_good = last_outside_index(pos_err_norm, theta, position_band,
+                                           attitude_band) + 1
     ts = first_in_for_good * dt
-    return np.where(first_in_for_good < K, ts, np.nan).astype(float)
+    return np.where(first_in_for_good < pos_err_norm.shape[0], ts, np.nan).astype(float)
 
 
 def episode_metrics(pos_err: np.ndarray, att_err: np.ndarray, power_w: np.ndarray,

@@ -78,8 +78,7 @@ def load_config(path: str) -> dict:
         c.fail("net_arch", "must be a list of positive layer widths, or {pi: [...], qf: "
                            "[...]} for the actor's and the critics' own")
     c.keys(raw["env"], "env", set(), _ENV_KEYS)
-    if not isinstance(raw.get("normalize_observations", False), bool):
-        c.fail("normalize_observations", "must be true or false")
+    c.boolean(raw.get("normalize_observations", False), "normalize_observations")
     if "init_from" in raw:
         c.repo_file(raw["init_from"], "init_from", ROOT, "an SB3 checkpoint .zip")
     if "demonstrations" in raw:

@@ -42,10 +42,7 @@ def hold_report(traj) -> dict:
     theta = np.linalg.norm(np.asarray(traj.att_err), axis=-1)
     hold = slice(-round(HOLD_WINDOW_S / CONTROL_PERIOD_S), None)
     peak_e_p, peak_theta = e_p[hold].max(axis=0), theta[hold].max(axis=0)
-    outside = (e_p > metrics.POSITION_BAND_M) | (theta > metrics.ATTITUDE_BAND_RAD)
-    # the last sample outside a band (-1: never outside)
-    last_out = np.where(outside.any(axis=0),
-                        outside.shape[0] - 1 - np.argmax(outside[::-1], axis=0), -1)
+    last_out = metrics.last_outside_index(e_p, theta)
     late = np.flatnonzero(~np.isfinite(t_s) | (t_s > LATE_S))
     late = late[np.argsort(-last_out[late], kind="stable")]
     hold_e_z = np.asarray(traj.pos_err)[hold, :, 2].mean(axis=0)
