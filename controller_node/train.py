@@ -38,6 +38,21 @@ from controller_node.env import AUVVecEnv, EnvConfig
 
 ROOT = Path(__file__).resolve().parent.parent
 NORMALIZER_FILE = "vecnormalize.pkl"  # VecNormalize statistics beside each checkpoint
+
+
+def snapshot_file(run_dir: Path, env_steps: int) -> Path:
+    """The weights-only snapshot a run writes at the checkpoint after ``env_steps``."""
+    return Path(run_dir) / "snapshots" / f"policy_{int(env_steps)}.safetensors"
+
+
+def run_snapshots(run_dir: Path) -> dict[int, Path]:
+    """A run's snapshots by env steps, in order (the names :func:`snapshot_file` writes)."""
+    found = {}
+    for path in (Path(run_dir) / "snapshots").glob("policy_*.safetensors"):
+        steps = path.stem.removeprefix("policy_")
+        if steps.isdigit() and path == snapshot_file(run_dir, int(steps)):
+            found[int(steps)] = path
+    return dict(sorted(found.items()))
 _KEYS = {"name", "algo", "seed", "n_envs", "total_env_steps", "gradient_steps", "batch_size",
          "learning_rate", "buffer_size", "learning_starts", "gamma", "tau", "net_arch",
          "torch_threads", "checkpoint_every", "log_every", "env"}
@@ -252,7 +267,7 @@ def build_callback(cfg: dict, out: Path, total: int, start_steps: int,
                     "env_steps": steps, "wall_time_s": wall_s}))
                 # A weights-only snapshot per checkpoint: the learning curve on the 729
                 # grid (wall time to beat the PID) is measured from these.
-                policy_export.export(self.model, out / "snapshots" / f"policy_{steps}.safetensors",
+                policy_export.export(self.model, snapshot_file(out, steps),
                                      {"name": cfg["name"], "env_steps": steps,
                                       "wall_time_s": wall_s}, normalizer)
             budget = cfg.get("max_wall_time_s")
@@ -448,12 +463,10 @@ def ship(run_dir: Path, models_dir: Path = ROOT / "models", name: str | None = N
     else:
         if cfg is None:
             raise ConfigError("ship(snapshot=...) needs the run's configuration")
-        policy_src = run_dir / "snapshots" / f"policy_{snapshot}.safetensors"
+        policy_src = snapshot_file(run_dir, snapshot)
         if not policy_src.is_file():
-            have = sorted(int(p.stem.split("_")[1])
-                          for p in (run_dir / "snapshots").glob("policy_*.safetensors"))
-            raise ConfigError(f"no snapshot at {snapshot} env steps (snapshots: {have})",
-                              source=str(run_dir))
+            raise ConfigError(f"no snapshot at {snapshot} env steps (snapshots: "
+                              f"{list(run_snapshots(run_dir))})", source=str(run_dir))
         snap = policy_export.MLPPolicy.load(policy_src).metadata
         meta = {**_stopped_run_meta(cfg, run_dir, snapshot,
                                     snapshot_gradient_steps(cfg, snapshot),

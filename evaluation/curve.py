@@ -16,7 +16,6 @@ each moved a little): choosing a snapshot there leaves the grid as an untouched 
 from __future__ import annotations
 
 import json
-import re
 import sys
 from pathlib import Path
 
@@ -28,6 +27,7 @@ from auvstack.vehicle import load_vehicle
 from controller_node import task
 from controller_node.controllers import PolicyController, load_controller
 from controller_node.policy_export import MLPPolicy
+from controller_node.train import run_snapshots
 from evaluation.rollout import evaluate, paper_grid, paper_return, rollout, validation_grid
 from power_monitor.model import PowerModel
 
@@ -57,10 +57,9 @@ def beats_pid(s: dict, pid: dict) -> bool:
 
 
 def snapshots(run: Path) -> list[Path]:
-    snaps = sorted((run / "snapshots").glob("policy_*.safetensors"),
-                   key=lambda p: int(re.findall(r"\d+", p.stem)[-1]))
+    """The run's snapshots in env-step order, then its final policy if it has one."""
     final = run / "policy.safetensors"
-    return snaps + ([final] if final.exists() else [])
+    return list(run_snapshots(run).values()) + ([final] if final.exists() else [])
 
 
 def table(run: Path, starts: str = "grid") -> str:

@@ -126,8 +126,11 @@ def test_training_checkpoints_and_resumes(tmp_path):
     steps = np.genfromtxt(out / "progress.csv", delimiter=",", names=True)["env_steps"]
     assert steps.max() > 1600
     # A weights-only snapshot per checkpoint (the learning curve on the grid).
-    snaps = sorted((out / "snapshots").glob("policy_*.safetensors"))
-    assert snaps and MLPPolicy.load(snaps[0]).metadata["name"] == "resume-test"
+    snaps = train.run_snapshots(out)
+    assert snaps and list(snaps) == sorted(snaps)
+    for steps, snap in snaps.items():  # its name and its own record agree
+        assert MLPPolicy.load(snap).metadata["name"] == "resume-test"
+        assert MLPPolicy.load(snap).metadata["env_steps"] == steps
 
 
 def test_a_snapshot_ships_as_if_training_had_stopped_there(tmp_path, capsys):
@@ -159,7 +162,7 @@ def test_a_snapshot_ships_as_if_training_had_stopped_there(tmp_path, capsys):
     assert meta["wall_time_s"] == ckpt["wall_time_s"]
     assert meta["gradient_steps"] == TQC.load(out / "checkpoint.zip", device="cpu")._n_updates
     obs = np.random.default_rng(3).uniform(-1, 1, (100, 20))
-    snap = MLPPolicy.load(out / "snapshots" / f"policy_{n}.safetensors")
+    snap = MLPPolicy.load(train.snapshot_file(out, n))
     np.testing.assert_array_equal(shipped(obs), snap(obs))
     curve = np.genfromtxt(dest / "progress.csv", delimiter=",", names=True)["env_steps"]
     assert curve.max() <= n
