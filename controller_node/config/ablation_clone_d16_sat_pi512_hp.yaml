@@ -1,4 +1,4 @@
-# Ablation (clone only): the seeding of the shipped TQC-HP (DAgger 16 + hinge, actor [400, 300]),
+# Ablation (clone only): the seeding of the DAgger 16 + hinge + [400, 300] actor row,
 # one change: an actor of [512, 512] (the critics stay [256, 256]).
 # 16 000 env steps, all before the actor's release, so the final policy is the clone.
 # python -m controller_node.train --config controller_node/config/ablation_clone_d16_sat_pi512_hp.yaml --no-ship

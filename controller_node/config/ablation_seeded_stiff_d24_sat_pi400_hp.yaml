@@ -1,5 +1,6 @@
-# Ablation (the shipped TQC-HP with 24 DAgger iterations instead of 16): train_tqc_hp.yaml's
-# recipe, one change; its clone alone: ablation_clone_d24_sat_pi400_hp.yaml.
+# Ablation (DAgger 24 + hinge, actor [400, 300]): ablation_seeded_stiff_d16_sat_pi400_hp.yaml
+# with 24 DAgger iterations instead of 16; = train_tqc_hp.yaml, the shipped TQC-HP since
+# session 9. Its clone alone: ablation_clone_d24_sat_pi400_hp.yaml.
 name: hp-seeded-stiff-d24-sat-pi400
 algo: tqc
 seed: 1

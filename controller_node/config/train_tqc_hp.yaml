@@ -1,7 +1,7 @@
 # TQC-HP (shipped, make train-hp): TQC seeded with the flights of the attitude-stiff PID
-# (config/pid_demo_hp.yaml, tools/pid_demonstrator.py), 16 DAgger iterations, the saturation
+# (config/pid_demo_hp.yaml, tools/pid_demonstrator.py), 24 DAgger iterations, the saturation
 # hinge and a [400, 300] actor; 1 h on 2 CPU cores, demonstrations included
-# (controller_node/demonstrations.py; README, "TQC"). = ablation_seeded_stiff_d16_sat_pi400_hp.yaml.
+# (controller_node/demonstrations.py; README, "TQC"). = ablation_seeded_stiff_d24_sat_pi400_hp.yaml.
 name: tqc-hp
 algo: tqc
 seed: 1
@@ -27,7 +27,7 @@ n_steps: 8                 # 8-step TD targets (0.4 s of reward before bootstrap
 ent_coef: auto_0.01        # SB3's α = 1 start would swamp Q ~ -15 of a near-PID policy
 demonstrations:
   episodes_per_env: 2      # 16 envs x 2 x 800 steps per flight set
-  dagger_iterations: 16
+  dagger_iterations: 24
   bc_steps: 4000
   bc_log_std: -2.0         # exploration σ ≈ 0.14 around the cloned action
   actor_frozen_env_steps: 40000     # critics learn the clone's value first

@@ -10,7 +10,7 @@ demonstrations:
   bc_steps: 4000
   bc_weight: 20.0
   bc_weight_until_env_steps: 3000000
-  dagger_iterations: 16
+  dagger_iterations: 24
   demonstrator_gains: controller_node/config/pid_demo_hp.yaml
   episodes_per_env: 2
 ent_coef: auto_0.01
