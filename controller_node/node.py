@@ -189,14 +189,18 @@ class ControllerNode:
                 pwm = np.full(self.n, float(PWM_STOP))
                 state = "CONTROLLER_NONFINITE"
                 self.controller.reset(1)
-            e_p, e_th = task.pose_error(p[None], q[None], self.goal_position,
-                                        self.goal_quaternion)
-            self.last_error = (float(np.linalg.norm(e_p)), float(np.linalg.norm(e_th)))
-            self._publish(self.ch.NAV, messages.odometry_msg(p, q, nu), stamp_us, "ned")
         pwm = np.clip(np.round(pwm), 1100, 1900)
         self.state = state
         self.last_pwm_bytes = self._publish(self.ch.THRUSTER_PWM, messages.pwm_msg(pwm), stamp_us)
         self.latency_us = int((time.perf_counter() - t_start) * 1e6)
+        # NAV and the status's errors come after the PWM: they are outputs for people and
+        # loggers, so they stay off the sensors-in -> PWM-out path that the vehicle waits on.
+        if nav is not None:
+            p, q, nu = nav
+            e_p, e_th = task.pose_error(p[None], q[None], self.goal_position,
+                                        self.goal_quaternion)
+            self.last_error = (float(np.linalg.norm(e_p)), float(np.linalg.norm(e_th)))
+            self._publish(self.ch.NAV, messages.odometry_msg(p, q, nu), stamp_us, "ned")
         st = auvlcm.controller_status_t()
         st.controller = self.controller_name
         st.state = state
