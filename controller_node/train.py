@@ -53,6 +53,8 @@ def run_snapshots(run_dir: Path) -> dict[int, Path]:
         if steps.isdigit() and path == snapshot_file(run_dir, int(steps)):
             found[int(steps)] = path
     return dict(sorted(found.items()))
+
+
 _KEYS = {"name", "algo", "seed", "n_envs", "total_env_steps", "gradient_steps", "batch_size",
          "learning_rate", "buffer_size", "learning_starts", "gamma", "tau", "net_arch",
          "torch_threads", "checkpoint_every", "log_every", "env"}
