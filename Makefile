@@ -1,6 +1,9 @@
 # The verbs a user types. Every target installs what it needs into .venv first.
 #   make run-sim [CONTROLLER=pid|tqc-hp|tqc-ea] [ISOLATE=1]
+#   make run-mission MISSION=missions/survey.yaml [CONTROLLER=...] [ARGS=--lockstep]
 #   make test [ISOLATE=1]
+# Runs, evaluations and trainings write into the git-ignored runs/; `make ship-results`
+# copies an evaluation's tables and figures into results/.
 # ISOLATE=1 runs the target inside a private network namespace (root needed) with a
 # multicast route on loopback, so LCM test traffic never reaches the machine's network.
 
@@ -9,7 +12,8 @@ VENV ?= .venv
 TORCH_SPEC ?= torch==2.13.0
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
-CONTROLLER ?= best
+CONTROLLER ?= pid
+MISSION ?=
 LOG ?=
 ISOLATE ?= 0
 ARGS ?=
@@ -20,12 +24,13 @@ else
 RUN =
 endif
 
-.PHONY: all venv run-sim test lcmtypes spy replay bench bench-sim bench-power lint fit-power \
+.PHONY: all venv run-sim run-mission eval-goals ship-results test lcmtypes spy replay bench bench-sim bench-power lint fit-power \
         bench-controller tune-pid train-hp train-ea fig2 eval eval-lcm faults clean help
 
 help:
-	@echo "targets: run-sim test lcmtypes spy replay LOG=... bench lint fit-power tune-pid"
-	@echo "         train-hp train-ea fig2 eval eval-lcm faults   (ISOLATE=1: private network namespace)"
+	@echo "targets: run-sim run-mission MISSION=... test lcmtypes spy replay LOG=... bench lint"
+	@echo "         fit-power tune-pid train-hp train-ea fig2 eval eval-goals eval-lcm ship-results"
+	@echo "         faults   (ISOLATE=1: private network namespace)"
 
 venv: $(STAMP)
 
@@ -38,6 +43,10 @@ $(STAMP): pyproject.toml
 
 run-sim: $(STAMP)
 	$(RUN) $(PY) -m auvstack.run_sim --controller $(CONTROLLER) $(ARGS)
+
+run-mission: $(STAMP)
+	@test -n "$(MISSION)" || (echo "make run-mission: give MISSION=path/to/mission.yaml" >&2; exit 2)
+	$(RUN) $(PY) -m mission_runner.fly "$(MISSION)" --controller $(CONTROLLER) $(ARGS)
 
 test: $(STAMP)
 	$(RUN) $(PY) -m pytest -q $(ARGS)
@@ -92,6 +101,14 @@ fig2: $(STAMP)
 eval: $(STAMP)
 	$(PY) -m evaluation $(ARGS)
 
+eval-goals: $(STAMP)
+	$(PY) -m evaluation.goals $(ARGS)
+
+# The shipped results (results/) change only here: the newest `make eval` / `make eval-goals`
+# / `make eval-lcm` output in runs/eval/ is copied over them.
+ship-results: $(STAMP)
+	$(PY) -m evaluation.ship_results $(ARGS)
+
 eval-lcm: $(STAMP)
 	$(RUN) $(PY) -m evaluation.lcm_eval $(ARGS)
 
@@ -99,4 +116,4 @@ faults: $(STAMP)
 	$(RUN) $(PY) -m pytest -q -s tests/test_faults.py $(ARGS)
 
 clean:
-	rm -rf build logs .pytest_cache
+	rm -rf build .pytest_cache

@@ -5,6 +5,7 @@ thrust and power curves (:mod:`auvstack.t200`), rotations (:mod:`auvstack.rotati
 LCM plumbing (:mod:`auvstack.lcmio`), metrics (:mod:`auvstack.metrics`).
 """
 
+import os
 from pathlib import Path
 
 PACKAGE_DIR = Path(__file__).resolve().parent
@@ -15,3 +16,8 @@ VEHICLES_DIR = PACKAGE_DIR / "vehicles"
 DEFAULT_GOAL_POSITION = (0.0, 0.0, 4.0)
 #: Control period of the whole stack (the paper's 50 ms, 20 Hz).
 CONTROL_PERIOD_S = 0.05
+
+#: Where runs, trainings, evaluations and sweeps write: ``runs/`` under the working
+#: directory (git-ignored in the repository), or ``$MOLA_RUNS_DIR``. Shipping into
+#: ``models/`` or ``results/`` is an explicit command.
+RUNS_DIR = Path(os.environ.get("MOLA_RUNS_DIR", "runs"))

@@ -1,11 +1,13 @@
 """The launcher: start a set of node processes from a YAML launch file.
 
-    mola-launch launch/sim_pid.yaml [--lcm-url URL] [--prefix MOLA] [--log] [--log-dir logs]
+    mola-launch launch/sim.yaml [NAME:=VALUE ...] [--lcm-url URL] [--prefix MOLA] [--log]
     python -m auvstack.launcher FILE ...
 
 Launch file (``launch/*.yaml``)::
 
     description: text
+    arguments:                 # optional: NAME: default, set with NAME:=VALUE
+      controller: pid          # {controller} in a command is replaced by its value
     processes:                 # started in this order
       - name: sim              # output lines are prefixed "[sim] "
         command: ["{python}", "-m", "sim_node"]   # {python} = this interpreter;
@@ -19,8 +21,8 @@ Every process gets one shared ``--lcm-url`` / ``--prefix``. Ctrl-C or SIGTERM st
 everything: SIGINT to each child's process group, SIGKILL after ``--grace`` seconds.
 A child that dies unexpectedly stops the rest and the launcher exits 1 naming it,
 unless its entry says ``respawn: true``. ``--log`` records every channel with the
-real ``lcm-logger`` (at raised priority, see ``auvstack.recorder``) into ``logs/`` (path
-in ``$MOLA_LOG_FILE`` for the children).
+real ``lcm-logger`` (at raised priority, see ``auvstack.recorder``) into ``runs/logs/``
+(path in ``$MOLA_LOG_FILE`` for the children).
 """
 
 from __future__ import annotations
@@ -34,6 +36,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from auvstack import RUNS_DIR
 from auvstack.cli import OneLineArgumentParser, add_lcm_arguments, run_main
 from auvstack.config import Checker, load_yaml
 from auvstack.errors import ConfigError
@@ -61,12 +64,35 @@ class LaunchFile:
     path: str
     description: str
     processes: list[ProcessSpec] = field(default_factory=list)
+    arguments: dict[str, str] = field(default_factory=dict)
+
+    def with_arguments(self, assignments: list[str]) -> dict[str, str]:
+        """The arguments' values: defaults, overridden by ``NAME:=VALUE`` assignments."""
+        values = dict(self.arguments)
+        for a in assignments:
+            name, sep, value = a.partition(":=")
+            if not sep or not name:
+                raise ConfigError(f"launch argument '{a}': expected NAME:=VALUE")
+            if name not in values:
+                allowed = ", ".join(sorted(values)) or "none"
+                raise ConfigError(f"launch argument '{name}' unknown (this file takes: "
+                                  f"{allowed})", source=self.path)
+            values[name] = value
+        return values
 
 
 def load_launch_file(path: str | Path) -> LaunchFile:
     raw = load_yaml(path)
     c = Checker(str(path))
-    c.keys(raw, "", {"processes"}, {"description"})
+    c.keys(raw, "", {"processes"}, {"description", "arguments"})
+    arguments = raw.get("arguments") or {}
+    if not isinstance(arguments, dict):
+        c.fail("arguments", "expected a mapping NAME: default")
+    for name, default in arguments.items():
+        if not isinstance(name, str) or not name.isidentifier():
+            c.fail(f"arguments.{name}", "expected an identifier as the argument's name")
+        if isinstance(default, bool) or not isinstance(default, (str, int, float)):
+            c.fail(f"arguments.{name}", f"expected a string or number, got {default!r}")
     procs = raw["processes"]
     if not isinstance(procs, list) or not procs:
         c.fail("processes", "expected a non-empty list of processes")
@@ -91,12 +117,18 @@ def load_launch_file(path: str | Path) -> LaunchFile:
             spec.start_delay = c.number(entry["start_delay"], f"{key}.start_delay", nonneg=True)
         specs.append(spec)
     desc = raw.get("description", "")
-    return LaunchFile(path=str(path), description=str(desc), processes=specs)
+    return LaunchFile(path=str(path), description=str(desc), processes=specs,
+                      arguments={k: str(v) for k, v in arguments.items()})
 
 
-def resolve_command(spec: ProcessSpec, url: str, prefix: str) -> list[str]:
-    cmd = [a.replace("{python}", sys.executable).replace("{lcm_url}", url)
-           .replace("{prefix}", prefix) for a in spec.command]
+def resolve_command(spec: ProcessSpec, url: str, prefix: str,
+                    arguments: dict[str, str] | None = None) -> list[str]:
+    values = {"python": sys.executable, "lcm_url": url, "prefix": prefix, **(arguments or {})}
+    cmd = []
+    for a in spec.command:
+        for name, value in values.items():
+            a = a.replace("{" + name + "}", value)
+        cmd.append(a)
     if cmd[0] != sys.executable and os.sep not in cmd[0]:
         exe = Path(sys.executable).parent / cmd[0]
         if exe.exists():
@@ -142,7 +174,7 @@ class Child:
 
 class Launcher:
     def __init__(self, launch: LaunchFile, url: str, prefix: str, log_path: Path | None,
-                 grace_s: float = 3.0):
+                 grace_s: float = 3.0, arguments: dict[str, str] | None = None):
         self.launch = launch
         self.url = url
         self.prefix = prefix
@@ -160,7 +192,8 @@ class Launcher:
                                  lcm_args=False, start_delay=0.6)
             specs.insert(0, logger)
         for spec in specs:
-            self.children.append(Child(spec, resolve_command(spec, url, prefix), env, self.lock))
+            self.children.append(Child(spec, resolve_command(spec, url, prefix, arguments), env,
+                                       self.lock))
 
     def say(self, text: str) -> None:
         with self.lock:
@@ -236,16 +269,20 @@ def default_log_path(launch: LaunchFile, log_dir: Path) -> Path:
 
 def main(argv=None) -> int:
     p = OneLineArgumentParser(prog=PROG, description=__doc__)
-    p.add_argument("launch_file")
+    p.add_argument("launch_file", help="a launch YAML (launch/*.yaml)")
+    p.add_argument("assignments", nargs="*", metavar="NAME:=VALUE",
+                   help="launch arguments, e.g. controller:=tqc-hp")
     add_lcm_arguments(p)
     p.add_argument("--log", action="store_true", help="record all channels with lcm-logger")
-    p.add_argument("--log-dir", default="logs")
+    p.add_argument("--log-dir", default=str(RUNS_DIR / "logs"),
+                   help=f"where --log writes (default {RUNS_DIR / 'logs'})")
     p.add_argument("--log-file", default=None, help="exact log path (implies --log)")
     p.add_argument("--grace", type=float, default=3.0, help="seconds between SIGINT and SIGKILL")
     args = p.parse_args(argv)
 
     def body():
         launch = load_launch_file(args.launch_file)
+        arguments = launch.with_arguments(args.assignments)
         url = resolve_url(args.lcm_url)
         if url_ttl(url) > 0:
             sys.stderr.write(f"{PROG}: warning: {url} has ttl > 0: LCM traffic leaves this "
@@ -254,8 +291,9 @@ def main(argv=None) -> int:
         if args.log or args.log_file:
             log_path = Path(args.log_file) if args.log_file else default_log_path(
                 launch, Path(args.log_dir))
+            log_path = log_path.absolute()  # the children start in the repository root
             log_path.parent.mkdir(parents=True, exist_ok=True)
-        return Launcher(launch, url, args.prefix, log_path, args.grace).run()
+        return Launcher(launch, url, args.prefix, log_path, args.grace, arguments).run()
 
     return run_main(PROG, body)
 

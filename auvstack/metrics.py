@@ -4,6 +4,7 @@ Per episode (arrays over time t_0..t_{K-1}, sampled every 50 ms):
 
 - RMSE of e_x, e_y, e_z: sqrt(mean_t e²) (Boré et al., eq. 1 errors);
 - RMSE of θ = ‖log(Rᵀ R_d)‖ (eq. 4): sqrt(mean_t θ²);
+- RMSE of ‖e_p‖: sqrt(mean_t ‖e_p‖²), the position error in one number;
 - settling time t_s: the first sample time after which ‖e_p‖ <= POSITION_BAND_M and
   θ <= ATTITUDE_BAND_RAD hold at every remaining sample of the episode. An episode
   whose last sample is outside either band is *unsettled*: t_s = NaN, counted and
@@ -37,9 +38,10 @@ class EpisodeMetrics:
     energy_j: np.ndarray
     final_position_error_m: np.ndarray
     final_attitude_error_rad: np.ndarray
+    rmse_position: np.ndarray
 
     FIELDS = ("rmse_x", "rmse_y", "rmse_z", "rmse_theta", "settling_time_s", "mean_power_w",
-              "energy_j", "final_position_error_m", "final_attitude_error_rad")
+              "energy_j", "final_position_error_m", "final_attitude_error_rad", "rmse_position")
 
     @property
     def settled(self) -> np.ndarray:
@@ -95,4 +97,5 @@ def episode_metrics(pos_err: np.ndarray, att_err: np.ndarray, power_w: np.ndarra
         energy_j=np.sum(power_w, axis=0) * dt,
         final_position_error_m=pnorm[-1],
         final_attitude_error_rad=theta[-1],
+        rmse_position=np.sqrt(np.mean(pnorm ** 2, axis=0)),
     )

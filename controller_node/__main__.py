@@ -23,23 +23,33 @@ def main(argv=None) -> int:
                    help="seconds after which navigation data is stale (default 0.5)")
     p.add_argument("--initial-fix", default="0,0,0",
                    help="dead reckoning: initial x,y,z on hardware (a SIM_RESET re-fixes)")
+    p.add_argument("--workspace-radius", type=float, default=200.0,
+                   help="refuse a GOAL farther than this horizontally from the origin, m "
+                        "(default 200)")
+    p.add_argument("--max-depth", type=float, default=100.0,
+                   help="refuse a GOAL deeper than this, m (default 100)")
     args = p.parse_args(argv)
 
     def body():
 
         from auvstack import lcmio
         from auvstack.vehicle import load_vehicle
+        from auvstack.workspace import Workspace
         from controller_node.controllers import load_controller
         from controller_node.node import ControllerNode
 
         if args.stale_timeout <= 0:
             raise ConfigError("--stale-timeout must be > 0")
+        try:
+            workspace = Workspace(args.workspace_radius, args.max_depth)
+        except ValueError as err:
+            raise ConfigError(str(err)) from None
         fix = parse_numbers(args.initial_fix, 3, "--initial-fix", "x,y,z")
         vehicle = load_vehicle(args.vehicle)
         controller = load_controller(args.controller, vehicle)
         lc = lcmio.open_lcm(args.lcm_url, PROG)
         node = ControllerNode(controller, vehicle, lc, args.prefix, args.clock, args.nav,
-                              args.stale_timeout, fix, args.controller)
+                              args.stale_timeout, fix, args.controller, workspace)
 
         def stop(signum, frame):
             node.running = False

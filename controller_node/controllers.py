@@ -1,12 +1,12 @@
-"""The controllers controller_node can run, behind one batched interface.
+"""The controllers controller_node can run, behind one batched interface (:class:`Controller`).
 
-``reset(n)``; ``act(position, quaternion, nu, goal_position, goal_quaternion) -> PWM``
-with arrays of shape (N, ·). The node runs N = 1; the evaluation runs all 729 at once.
+The node runs N = 1; the evaluation runs all 729 at once.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Protocol
 
 import numpy as np
 
@@ -22,8 +22,24 @@ SHIPPED_POLICIES = {"tqc-hp": MODELS_DIR / "tqc_hp" / "policy.safetensors",
                     "tqc-ea": MODELS_DIR / "tqc_ea" / "policy.safetensors"}
 
 
+class Controller(Protocol):
+    """What controller_node and the evaluation drive."""
+
+    name: str
+    #: False for a controller that only knows level goals (the node refuses the others).
+    accepts_tilted_goals: bool
+
+    def reset(self, n: int) -> None:
+        """Forget all state (integrators, previous action) and size it for N vehicles."""
+
+    def act(self, position: np.ndarray, quaternion: np.ndarray, nu: np.ndarray,
+            goal_position: np.ndarray, goal_quaternion: np.ndarray) -> np.ndarray:
+        """PWM (N, thrusters) in µs for poses (N, 3) and (N, 4) NED, twists (N, 6) body."""
+
+
 class PIDController:
     name = "PID"
+    accepts_tilted_goals = True  # the cascade's errors are in the body frame at any goal
 
     def __init__(self, vehicle: Vehicle, gains_path=TUNED_GAINS):
         self.pid = CascadedPID(vehicle, load_gains(gains_path))
@@ -37,6 +53,8 @@ class PIDController:
 
 class PolicyController:
     """A TQC (or SAC/TD3) actor on the paper's observation (controller_node.task)."""
+
+    accepts_tilted_goals = False  # trained for level goals only
 
     def __init__(self, policy: MLPPolicy, name: str = "TQC"):
         self.policy = policy
@@ -55,7 +73,7 @@ class PolicyController:
         return task.action_to_pwm(a)
 
 
-def load_controller(spec: str, vehicle: Vehicle):
+def load_controller(spec: str, vehicle: Vehicle) -> Controller:
     """``pid``, ``tqc-hp``, ``tqc-ea``, a policy ``PATH.safetensors`` or a gains ``PATH.yaml``."""
     if spec == "pid":
         return PIDController(vehicle)

@@ -3,6 +3,12 @@
 Clocks: ``wall`` runs its own 20 Hz timer and stamps epoch time; ``sim`` runs one
 control step per SIM_TICK and stamps the PWM with that tick's timestamp.
 
+States (``CONTROLLER_STATUS.state``, :class:`NodeState`): ``OK``; ``NO_DATA``,
+``STALE_<INPUT>`` or ``BAD_<INPUT>`` while navigation is unusable; ``CONTROLLER_NONFINITE``;
+``GOAL_REFUSED`` after a GOAL outside the workspace, or not level for a policy, until
+the next accepted goal (the node keeps flying to the previous goal meanwhile). The state
+string is the name, then ``": "`` and the reason where there is one.
+
 Failsafe: the controller commands 1500 µs on every thruster and reports a non-OK
 ``state`` when its navigation data is missing, stale (older than ``stale_s`` in the
 node's clock) or was rejected as non-finite / out of range; it recovers by itself at
@@ -11,6 +17,7 @@ the next good data. It never publishes a PWM outside 1100-1900 µs.
 
 from __future__ import annotations
 
+import enum
 import time
 
 import auvlcm
@@ -19,12 +26,30 @@ import numpy as np
 import senlcm
 
 from auvstack import CONTROL_PERIOD_S, DEFAULT_GOAL_POSITION, lcmio, messages
-from auvstack.t200 import PWM_STOP
+from auvstack.t200 import PWM_MAX, PWM_MIN, PWM_STOP
+from auvstack.workspace import Workspace, level_refusal
 from controller_node import task
 from controller_node.navigation import DeadReckoning
 
 PROG = "controller_node"
-OK = "OK"
+
+
+class NodeState(enum.Enum):
+    """The first word of CONTROLLER_STATUS.state (module docstring)."""
+
+    OK = "OK"
+    NO_DATA = "NO_DATA"
+    STALE = "STALE"
+    BAD = "BAD"
+    CONTROLLER_NONFINITE = "CONTROLLER_NONFINITE"
+    GOAL_REFUSED = "GOAL_REFUSED"
+
+
+def state_text(state: NodeState, detail: str = "", input_name: str = "") -> str:
+    """CONTROLLER_STATUS.state: ``STALE_IMU: 0.61 s old``, ``OK``, ..."""
+    name = f"{state.value}_{input_name.upper()}" if input_name else state.value
+    return f"{name}: {detail}" if detail else name
+
 # Wall clock: step this long after a navigation sample arrives (PWM still reaches the
 # simulator or ESC bridge well before its next 50 ms step), locking at this rate.
 WALL_PHASE_OFFSET_S = 0.010
@@ -34,7 +59,7 @@ WALL_PHASE_GAIN = 0.3
 class ControllerNode:
     def __init__(self, controller, vehicle, lc, prefix: str, clock: str = "wall",
                  nav: str = "ground-truth", stale_s: float = 0.5, initial_fix=(0, 0, 0),
-                 controller_name: str = "pid"):
+                 controller_name: str = "pid", workspace: Workspace | None = None):
         self.controller = controller
         self.controller_name = controller_name
         self.vehicle = vehicle
@@ -48,8 +73,10 @@ class ControllerNode:
         self.n = vehicle.num_thrusters
         self.goal_position = np.array(DEFAULT_GOAL_POSITION, dtype=float)
         self.goal_quaternion = task.GOAL_QUATERNION.copy()
+        self.workspace = workspace or Workspace()
+        self.goal_refusal: str | None = None  # why the newest GOAL was refused
         self.running = True
-        self.state = "NO_DATA"
+        self.state = state_text(NodeState.NO_DATA)
         self.latency_us = 0
         self.last_error = (float("nan"), float("nan"))
         # Navigation inputs: the newest good sample of each, with its timestamp (µs).
@@ -120,9 +147,15 @@ class ControllerNode:
 
     def _on_goal(self, msg):
         try:
-            self.goal_position, self.goal_quaternion = messages.pose_from_msg(msg.pose, "goal")
+            position, quaternion = messages.pose_from_msg(msg.pose, "goal")
         except messages.BadMessage as err:
             return str(err)
+        refusal = self.workspace.refusal(position)
+        if refusal is None and not self.controller.accepts_tilted_goals:
+            refusal = level_refusal(quaternion)
+        self.goal_refusal = refusal
+        if refusal is None:
+            self.goal_position, self.goal_quaternion = position, quaternion
         return None
 
     def _on_reset(self, msg):
@@ -155,31 +188,37 @@ class ControllerNode:
 
     # --- the control step ---------------------------------------------------------------
     def _navigation(self, now_us: int):
-        """(p, q, ν) and state; None with a non-OK state when the data is unusable."""
+        """((p, q, ν) or None when the data is unusable, state, state text)."""
         if self.bad:
             name, why = next(iter(self.bad.items()))
-            return None, f"BAD_{name.upper()}: {why}"
+            return None, NodeState.BAD, state_text(NodeState.BAD, why, name)
         needed = {"ground-truth": {"truth": 1.0}, "dead-reckoning": {
             "imu": 1.0, "dvl": 2.5, "depth": 3.0}}[self.nav_mode]
         for name, factor in needed.items():
             stamp = self.stamps.get(name)
             if stamp is None:
-                return None, f"NO_DATA: waiting for {name}"
+                return None, NodeState.NO_DATA, state_text(NodeState.NO_DATA,
+                                                           f"waiting for {name}")
             if now_us - stamp > self.stale_us * factor:
-                return None, f"STALE_{name.upper()}: {(now_us - stamp) / 1e6:.2f} s old"
+                return None, NodeState.STALE, state_text(
+                    NodeState.STALE, f"{(now_us - stamp) / 1e6:.2f} s old", name)
+        if self.goal_refusal is not None:
+            ok = NodeState.GOAL_REFUSED, state_text(NodeState.GOAL_REFUSED, self.goal_refusal)
+        else:
+            ok = NodeState.OK, state_text(NodeState.OK)
         if self.nav_mode == "ground-truth":
-            return self.truth, OK
+            return (self.truth, *ok)
         self.dr.predict(now_us, self.dvl_fresh)
         self.dvl_fresh = False
-        return (self.dr.position[0].copy(), self.dr.quaternion[0].copy(), self.dr.nu[0]), OK
+        return ((self.dr.position[0].copy(), self.dr.quaternion[0].copy(), self.dr.nu[0]), *ok)
 
     def control_step(self, stamp_us: int, t_start: float) -> None:
         now_us = stamp_us
-        nav, state = self._navigation(now_us)
+        nav, state, text = self._navigation(now_us)
         if nav is None:
             pwm = np.full(self.n, float(PWM_STOP))
             self.controller.reset(1)  # no integrator windup while stopped
-            if state.startswith("NO_DATA"):
+            if state is NodeState.NO_DATA:
                 self.dr.last_time_us = None  # restart the integration when data arrives
         else:
             p, q, nu = nav
@@ -187,10 +226,10 @@ class ControllerNode:
                                       self.goal_quaternion)[0]
             if not np.all(np.isfinite(pwm)):
                 pwm = np.full(self.n, float(PWM_STOP))
-                state = "CONTROLLER_NONFINITE"
+                text = state_text(NodeState.CONTROLLER_NONFINITE)
                 self.controller.reset(1)
-        pwm = np.clip(np.round(pwm), 1100, 1900)
-        self.state = state
+        pwm = np.clip(np.round(pwm), PWM_MIN, PWM_MAX)
+        self.state = text
         self.last_pwm_bytes = self._publish(self.ch.THRUSTER_PWM, messages.pwm_msg(pwm), stamp_us)
         self.latency_us = int((time.perf_counter() - t_start) * 1e6)
         # NAV and the status's errors come after the PWM: they are outputs for people and
@@ -203,7 +242,7 @@ class ControllerNode:
             self._publish(self.ch.NAV, messages.odometry_msg(p, q, nu), stamp_us, "ned")
         st = auvlcm.controller_status_t()
         st.controller = self.controller_name
-        st.state = state
+        st.state = text
         st.loop_latency_us = self.latency_us
         st.rejected_messages = self.rejects.count
         st.position_error_m = messages.finite_or_zero(self.last_error[0])

@@ -5,11 +5,20 @@ the policy sees exactly the same numbers on the vehicle as in training.
 
 Observation (Boré et al., eq. for s(t)), every entry clipped to [-1, 1]::
 
-    s = [e_x, e_y, e_z] / POSITION_SCALE          position error in NED (eq. 1), m
+    s = R_dᵀ [e_x, e_y, e_z] / POSITION_SCALE     position error (eq. 1) in the goal's frame, m
         [θ_x, θ_y, θ_z] / π                       e_θ = vee(log(Rᵀ R_d)) (eqs. 2-3)
         [u, v, w] / LINEAR_SPEED_SCALE            body linear velocity, m/s
         [p, q, r] / ANGULAR_RATE_SCALE            body angular rate, rad/s
         a(t-1)                                    previous action, 8 values
+
+The paper writes e_p in NED; its goal is level and faces north, so R_d = I and the two
+are the same numbers. Rotated into the goal's frame, the observation no longer depends
+on the goal's heading: e_θ is already relative to the goal and ν is in the body frame,
+and with no current the dynamics are symmetric in yaw (in Fossen 2021, eq. 10.5, the
+heading enters only through the current and through ṗ = R(q) v). A policy trained for
+the paper's goal therefore flies to a level goal at any heading. Goals that are not
+level (roll or pitch ≠ 0) are outside what the policies were trained for
+(:func:`auvstack.workspace.is_level` tells them apart; controller_node refuses them).
 
 Action a ∈ [-1, 1]⁸ → PWM = 1500 + 400·a µs (eq. for a(t)).
 
@@ -27,7 +36,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from auvstack import DEFAULT_GOAL_POSITION
-from auvstack.rotations import attitude_error, euler_to_quat
+from auvstack.rotations import attitude_error, euler_to_quat, quat_to_rotmat
 
 OBS_DIM = 20
 ACT_DIM = 8
@@ -72,10 +81,18 @@ def pose_error(position, quaternion, goal_position, goal_quaternion):
     return e_p, e_theta
 
 
+def in_goal_frame(vector_ned, goal_quaternion) -> np.ndarray:
+    """R_dᵀ v: an NED vector expressed in the goal's frame (Fossen 2021, eq. 2.72 with
+    R_d = R(q_d)). Exactly v for the paper's goal (R_d = I), so its numbers stay the same."""
+    R_d = quat_to_rotmat(np.broadcast_to(goal_quaternion, np.shape(vector_ned)[:-1] + (4,)))
+    return np.einsum("...ji,...j->...i", R_d, vector_ned)
+
+
 def observation(position, quaternion, nu, prev_action, goal_position=DEFAULT_GOAL_POSITION,
                 goal_quaternion=GOAL_QUATERNION) -> np.ndarray:
     """The 20-dim observation (module docstring), shape (N, 20), float32, in [-1, 1]."""
     e_p, e_theta = pose_error(position, quaternion, goal_position, goal_quaternion)
+    e_p = in_goal_frame(e_p, goal_quaternion)
     nu = np.asarray(nu, dtype=float)
     obs = np.concatenate(
         [

@@ -1,10 +1,10 @@
 """``make eval``: the paper's 729-episode protocol in-process, Table II, Figs. 3-5, robustness.
 
-    python -m evaluation [--controllers pid,tqc-hp,tqc-ea] [--robustness] [--out results]
+    python -m evaluation [--controllers pid,tqc-hp,tqc-ea] [--robustness] [--out DIR]
 
 Every controller flies all 729 starts at once on the batched core (the dynamics of
 sim_node), noise off and ground-truth navigation as in the paper's evaluation. Writes
-``results/table2.md``, ``results/episodes.csv``, ``results/summary.json`` and the figures.
+``table2.md``, ``episodes.csv``, ``summary.json`` and the figures into ``runs/eval/``.
 """
 
 from __future__ import annotations
@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
+from auvstack import RUNS_DIR
 from auvstack.cli import OneLineArgumentParser, run_main
 from auvstack.vehicle import load_vehicle
 from controller_node.controllers import load_controller
@@ -25,6 +26,7 @@ from power_monitor.model import PowerModel
 from sim_node import core
 
 ROOT = Path(__file__).resolve().parent.parent
+RUNS_EVAL = RUNS_DIR / "eval"
 LABELS = {"pid": "PID", "tqc-hp": "TQC-HP", "tqc-ea": "TQC-EA"}
 PAPER = {  # Boré et al., Table II (mean ± std over 729 episodes) and Fig. 5 (relative power)
     "PID": {"rmse_x": (0.99, 0.73), "rmse_y": (1.01, 0.74), "rmse_z": (0.50, 0.32),
@@ -214,7 +216,9 @@ def robustness(names, vehicle) -> str:
 def main(argv=None) -> int:
     p = OneLineArgumentParser(prog="evaluation", description=__doc__)
     p.add_argument("--controllers", default="pid,tqc-hp,tqc-ea")
-    p.add_argument("--out", default=str(ROOT / "results"))
+    p.add_argument("--out", default=str(RUNS_EVAL),
+                   help=f"output folder (default {RUNS_EVAL}; `make ship-results` copies it "
+                        "into results/)")
     p.add_argument("--robustness", action="store_true", help="also the robustness table")
     p.add_argument("--no-figures", action="store_true")
     args = p.parse_args(argv)

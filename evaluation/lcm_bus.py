@@ -48,19 +48,40 @@ class Bus:
 
 def sim_reset_msg(start, seed: int = 0):
     """A SIM_RESET to start = (x, y, z, roll, pitch, yaw), at rest."""
+    from auvstack.rotations import euler_to_quat
+
+    return sim_reset_pose_msg(start[:3], euler_to_quat(*start[3:]), seed)
+
+
+def sim_reset_pose_msg(position, quaternion, seed: int = 0):
+    """A SIM_RESET to ``position`` (NED) and ``quaternion`` (x, y, z, w), at rest."""
     import auvlcm
 
     from auvstack import messages
-    from auvstack.rotations import euler_to_quat
 
     m = auvlcm.sim_reset_t()
-    messages.fill_pose(m.pose, start[:3], euler_to_quat(*start[3:]))
+    messages.fill_pose(m.pose, position, quaternion)
     m.seed = seed
     return m
 
 
-def run_lockstep_episode(bus: Bus, start, steps: int, seed: int = 0, timeout: float = 60.0):
+def goal_msg(position, quaternion):
+    """A GOAL at ``position`` (NED) with attitude ``quaternion`` (x, y, z, w)."""
+    import auvlcm
+
+    from auvstack import messages
+
+    m = auvlcm.goal_t()
+    messages.fill_pose(m.pose, position, quaternion)
+    return m
+
+
+def run_lockstep_episode(bus: Bus, start, steps: int, seed: int = 0, timeout: float = 60.0,
+                         goal=None):
     """Reset to ``start`` once the stack answers ticks; return SIM_STATE msgs of steps 0..steps.
+
+    ``start`` is (x, y, z, roll, pitch, yaw) or a SIM_RESET message; ``goal``, when given,
+    is a GOAL message published just before the reset (the controller takes it first).
 
     The simulator keeps stepping after an episode, so messages of the previous run are
     still arriving after the reset: the new run begins at the last tick of step 0.
@@ -79,7 +100,10 @@ def run_lockstep_episode(bus: Bus, start, steps: int, seed: int = 0, timeout: fl
         return False
 
     bus.wait_for(past_step_0, 30, "the lockstep stack to run (a tick past step 1)")
-    bus.publish("MOLA.SIM_RESET", sim_reset_msg(start, seed))
+    if goal is not None:
+        bus.publish("MOLA.GOAL", goal)
+    reset = start if hasattr(start, "pose") else sim_reset_msg(start, seed)
+    bus.publish("MOLA.SIM_RESET", reset)
     bus.clear()
     end_us = steps * 50_000
 

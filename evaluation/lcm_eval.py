@@ -22,7 +22,7 @@ from pathlib import Path
 import auvlcm
 import numpy as np
 
-from auvstack import metrics
+from auvstack import RUNS_DIR, metrics
 from auvstack.cli import OneLineArgumentParser, run_main
 from auvstack.recorder import start_recorder
 from auvstack.vehicle import load_vehicle
@@ -104,7 +104,8 @@ def main(argv=None) -> int:
     p.add_argument("--controllers", default=None, help="default: pid and the shipped policies")
     p.add_argument("--episodes", type=int, default=27)
     p.add_argument("--all", action="store_true", help="all 729 episodes")
-    p.add_argument("--out", default=str(ROOT / "results"))
+    p.add_argument("--out", default=str(RUNS_DIR / "eval"),
+                   help="output folder (default runs/eval)")
     args = p.parse_args(argv)
 
     def body():
@@ -115,8 +116,8 @@ def main(argv=None) -> int:
         starts = grid[idx]
         out = Path(args.out)
         out.mkdir(parents=True, exist_ok=True)
-        log_dir = ROOT / "logs"
-        log_dir.mkdir(exist_ok=True)
+        log_dir = RUNS_DIR / "logs"
+        log_dir.mkdir(parents=True, exist_ok=True)
         vehicle = load_vehicle("mola")
         report, worst_all = {}, 0.0
         for name in names:

@@ -13,6 +13,7 @@ import numpy as np
 
 from auvstack import DEFAULT_GOAL_POSITION, metrics
 from auvstack.rotations import euler_to_quat
+from auvstack.t200 import PWM_MAX, PWM_MIN
 from auvstack.vehicle import Vehicle, load_vehicle
 from controller_node import task
 from power_monitor.model import PowerModel
@@ -63,11 +64,21 @@ def rollout(controller, starts: np.ndarray, vehicle: Vehicle | None = None,
             params: core.Params | None = None, steps: int = EPISODE_STEPS,
             goal=DEFAULT_GOAL_POSITION, goal_quaternion=task.GOAL_QUATERNION) -> Trajectories:
     """Fly every start (rows x, y, z, roll, pitch, yaw) for ``steps`` control steps."""
-    vehicle = vehicle or load_vehicle("mola")
-    n = len(starts)
-    params = params or core.make_params(vehicle, n)
     q0 = euler_to_quat(starts[:, 3], starts[:, 4], starts[:, 5])
-    state = core.initial_state(starts[:, :3], q0, num_thrusters=vehicle.num_thrusters)
+    return rollout_poses(controller, starts[:, :3], q0, vehicle, params, steps, goal,
+                         goal_quaternion)
+
+
+def rollout_poses(controller, position: np.ndarray, quaternion: np.ndarray,
+                  vehicle: Vehicle | None = None, params: core.Params | None = None,
+                  steps: int = EPISODE_STEPS, goal=DEFAULT_GOAL_POSITION,
+                  goal_quaternion=task.GOAL_QUATERNION) -> Trajectories:
+    """Fly N vehicles from rest at ``position`` (N, 3), ``quaternion`` (N, 4) to ``goal``
+    (3,) or (N, 3) with ``goal_quaternion`` (4,) or (N, 4), for ``steps`` control steps."""
+    vehicle = vehicle or load_vehicle("mola")
+    n = len(position)
+    params = params or core.make_params(vehicle, n)
+    state = core.initial_state(position, quaternion, num_thrusters=vehicle.num_thrusters)
     controller.reset(n)
     goal = np.asarray(goal, dtype=float)
     pos = np.empty((steps + 1, n, 3))
@@ -76,7 +87,7 @@ def rollout(controller, starts: np.ndarray, vehicle: Vehicle | None = None,
     pos[0], quat[0] = state.position, state.quaternion
     for k in range(steps):
         pwm = controller.act(state.position, state.quaternion, state.nu, goal, goal_quaternion)
-        pwm = np.clip(np.round(pwm), 1100, 1900)  # integer µs, as on the wire
+        pwm = np.clip(np.round(pwm), PWM_MIN, PWM_MAX)  # integer µs, as on the wire
         pwm_log[k] = pwm
         state = core.step(state, pwm, params)
         pos[k + 1], quat[k + 1] = state.position, state.quaternion

@@ -142,12 +142,15 @@ class EnergyIntegrator:
     Each command's power is held until the next message (zero-order hold, as the ESC
     holds its last command). A negative or zero interval (duplicate, reordered, or a
     new lockstep episode) integrates nothing; an interval is capped at ``cap_s`` (the
-    ESC watchdog: after it a real ESC stops the thrusters).
+    ESC watchdog: after it a real ESC stops the thrusters). A jump back by more than
+    ``new_clock_s`` starts a new time base: the sim clock restarted (a lockstep reset
+    whose old-run commands were still arriving), not a reordered datagram.
     """
 
-    def __init__(self, num_thrusters: int, cap_s: float = 0.5):
+    def __init__(self, num_thrusters: int, cap_s: float = 0.5, new_clock_s: float = 1.0):
         self.n = num_thrusters
         self.cap_s = cap_s
+        self.new_clock_us = int(new_clock_s * 1e6)
         self.lifetime_energy_j = np.zeros(num_thrusters)
         self.reset()
 
@@ -165,7 +168,8 @@ class EnergyIntegrator:
                 self.energy_j += self.last_watts * dt
                 self.lifetime_energy_j += self.last_watts * dt
                 self.elapsed_s += dt
-        if self.last_stamp_us is None or stamp_us > self.last_stamp_us:
+        if (self.last_stamp_us is None or stamp_us > self.last_stamp_us
+                or stamp_us < self.last_stamp_us - self.new_clock_us):
             self.last_stamp_us = stamp_us
         self.last_watts = np.asarray(watts, dtype=float).copy()
 

@@ -24,6 +24,9 @@ def build_parser():
     add_lcm_arguments(p)
     p.add_argument("--vehicle", default="mola", help="mola, bluerov2_heavy or PATH.yaml")
     p.add_argument("--lockstep", action="store_true", help="step on THRUSTER_PWM (sim time)")
+    p.add_argument("--clock", choices=["wall", "sim"], default=None,
+                   help="sim = --lockstep, wall = real time (the default); named as "
+                        "controller_node's --clock, so that one launch argument sets both")
     p.add_argument("--noise", choices=["on", "off"], default="on")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--watchdog", type=float, default=0.5,
@@ -40,6 +43,9 @@ def build_parser():
 
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
+    if args.clock == "wall" and args.lockstep:
+        build_parser().error("--clock wall contradicts --lockstep")
+    args.lockstep = args.lockstep or args.clock == "sim"
 
     def body():
 

@@ -156,8 +156,22 @@ def test_missing_launch_file_exits_2(tmp_path):
 def test_shipped_launch_files_load():
     from auvstack.launcher import load_launch_file
 
-    for name in ("sim_pid", "sim_tqc_hp", "sim_tqc_ea", "hardware"):
+    for name in ("sim", "mission", "hardware"):
         lf = load_launch_file(ROOT / "launch" / f"{name}.yaml")
         names = [p.name for p in lf.processes]
         assert ("sim" in names) == (name != "hardware")
         assert "controller" in names and "power" in names
+
+
+def test_launch_arguments_replace_their_defaults_and_unknown_ones_exit_2(tmp_path):
+    from auvstack.launcher import load_launch_file, resolve_command
+
+    lf = load_launch_file(ROOT / "launch" / "sim.yaml")
+    values = lf.with_arguments(["controller:=tqc-hp"])
+    ctrl = next(p for p in lf.processes if p.name == "controller")
+    cmd = resolve_command(ctrl, "udpm://239.255.1.1:7667?ttl=0", "MOLA", values)
+    assert cmd[cmd.index("--controller") + 1] == "tqc-hp"
+    assert cmd[cmd.index("--vehicle") + 1] == "mola"
+    for bad, needle in (("colour:=red", "colour"), ("controller=pid", "NAME:=VALUE")):
+        r = run_cli("-m", "auvstack.launcher", str(ROOT / "launch" / "sim.yaml"), bad)
+        assert r.returncode == 2 and needle in r.stderr and len(r.stderr.splitlines()) == 1

@@ -69,6 +69,17 @@ def test_energy_integration_holds_each_command_and_rejects_bad_intervals():
     assert e.mean_w == pytest.approx(np.sum(e.energy_j) / 0.6)
 
 
+def test_a_restarted_sim_clock_is_a_new_time_base():
+    """An old run's command after a lockstep reset must not block the new run's energy."""
+    e = EnergyIntegrator(1)
+    e.reset()
+    e.update(8_700_000, np.array([50.0]))  # the old run's, arriving late
+    e.update(0, np.array([10.0]))  # the new run: 8.7 s back, a new clock
+    e.update(50_000, np.array([10.0]))
+    e.update(100_000, np.array([10.0]))
+    assert e.energy_j[0] == pytest.approx(10.0 * 0.1)
+
+
 def _pwm(values, stamp, n=None):
     m = auvlcm.thruster_pwm_t()
     m.header.timestamp = stamp

@@ -1,0 +1,20 @@
+description: sim_node + controller_node (ground-truth navigation) + power_monitor + the mission runner flying a waypoint file
+arguments:
+  mission: missions/survey.yaml
+  controller: pid        # pid, tqc-hp, tqc-ea, or a policy / gains path
+  clock: wall            # sim: lockstep, faster than real time
+  noise: "on"
+  vehicle: mola
+processes:
+  - name: sim
+    command: ["{python}", "-m", "sim_node", "--vehicle", "{vehicle}", "--noise", "{noise}", "--clock", "{clock}"]
+    start_delay: 1.0
+  - name: power
+    command: ["{python}", "-m", "power_monitor", "--voltage", "16"]
+    start_delay: 0.3
+  - name: controller
+    command: ["{python}", "-m", "controller_node", "--controller", "{controller}", "--vehicle", "{vehicle}", "--clock", "{clock}", "--nav", "ground-truth"]
+    start_delay: 1.0
+  - name: mission
+    command: ["{python}", "-m", "mission_runner", "{mission}", "--clock", "{clock}", "--label", "{controller}"]
+    exits: true

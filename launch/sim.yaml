@@ -1,0 +1,17 @@
+description: sim_node (wall clock) + controller_node (ground-truth navigation) + power_monitor + the Fig. 3 run
+arguments:
+  controller: pid        # pid, tqc-hp, tqc-ea, or a policy / gains path
+  vehicle: mola
+processes:
+  - name: sim
+    command: ["{python}", "-m", "sim_node", "--vehicle", "{vehicle}", "--noise", "on"]
+    start_delay: 1.0
+  - name: power
+    command: ["{python}", "-m", "power_monitor", "--voltage", "16"]
+    start_delay: 0.3
+  - name: controller
+    command: ["{python}", "-m", "controller_node", "--controller", "{controller}", "--vehicle", "{vehicle}", "--clock", "wall", "--nav", "ground-truth"]
+    start_delay: 1.0
+  - name: mission
+    command: ["{python}", "-m", "auvstack.mission", "--duration", "40"]
+    exits: true
