@@ -24,7 +24,7 @@ else
 RUN =
 endif
 
-.PHONY: all venv run-sim run-mission eval-goals ship-results test lcmtypes spy replay bench bench-sim bench-power lint fit-power \
+.PHONY: all venv run-sim run-mission eval-goals ship-results ship-gains ship-policy test test-fast lcmtypes spy replay bench bench-sim bench-power lint fit-power \
         bench-controller tune-pid train-hp train-ea fig2 eval eval-lcm faults clean help
 
 help:
@@ -38,7 +38,7 @@ $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
 	$(PY) -m pip install -q "$(TORCH_SPEC)"
-	$(PY) -m pip install -q -e ".[test,figures]"
+	$(PY) -m pip install -q -e ".[train,test,figures]"
 	touch $(STAMP)
 
 run-sim: $(STAMP)
@@ -50,6 +50,10 @@ run-mission: $(STAMP)
 
 test: $(STAMP)
 	$(RUN) $(PY) -m pytest -q $(ARGS)
+
+# the in-process unit tests only: no LCM processes, no training
+test-fast: $(STAMP)
+	$(PY) -m pytest -q -m "not processes" $(ARGS)
 
 lcmtypes: $(STAMP)
 	$(PY) -m auvstack.lcmtypes_tool generate
@@ -82,20 +86,29 @@ lint: $(STAMP)
 fit-power: $(STAMP)
 	for v in 12 14 16 18 20; do $(PY) -m power_monitor fit --voltage $$v || exit 1; done
 
+# The lab writes into runs/; shipping gains or a policy into the repository is its own verb.
 tune-pid: $(STAMP)
-	$(PY) -m controller_node.tune $(ARGS)
+	$(PY) -m learning.tune $(ARGS)
+
+ship-gains: $(STAMP)
+	$(PY) -m learning.tune --ship $(ARGS)
 
 train-hp: $(STAMP)
-	$(PY) -m controller_node.train --config controller_node/config/train_tqc_hp.yaml $(ARGS)
+	$(PY) -m learning.train --config learning/config/train_tqc_hp.yaml $(ARGS)
 
 train-ea: $(STAMP)
-	$(PY) -m controller_node.train --config controller_node/config/train_tqc_ea.yaml $(ARGS)
+	$(PY) -m learning.train --config learning/config/train_tqc_ea.yaml $(ARGS)
+
+# POLICY=hp|ea: copy the finished runs/tqc-<POLICY> into controller_node/models/
+ship-policy: $(STAMP)
+	@test -n "$(POLICY)" || (echo "make ship-policy: give POLICY=hp or POLICY=ea" >&2; exit 2)
+	$(PY) -m learning.train --config learning/config/train_tqc_$(POLICY).yaml --ship $(ARGS)
 
 # The paper's Fig. 2: SAC and TD3 on the from-scratch TQC-HP run's (v2) env, reward, seed
 # and budget (~35 min each here), then the figure and table (results/fig2_algorithms.png, results/fig2.md).
 fig2: $(STAMP)
-	for a in sac td3; do test -f runs/fig2-$$a/policy.safetensors || $(PY) -m controller_node.train \
-	    --config controller_node/config/fig2_$$a.yaml --no-ship --out runs/fig2-$$a || exit 1; done
+	for a in sac td3; do test -f runs/fig2-$$a/policy.safetensors || $(PY) -m learning.train \
+	    --config learning/config/fig2_$$a.yaml --out runs/fig2-$$a || exit 1; done
 	$(PY) -m evaluation.fig2
 
 eval: $(STAMP)

@@ -6,6 +6,7 @@
 Launch file (``launch/*.yaml``)::
 
     description: text
+    record: true               # optional: always record, as --log does (default false)
     arguments:                 # optional: NAME: default, set with NAME:=VALUE
       controller: pid          # {controller} in a command is replaced by its value
     processes:                 # started in this order
@@ -65,6 +66,7 @@ class LaunchFile:
     description: str
     processes: list[ProcessSpec] = field(default_factory=list)
     arguments: dict[str, str] = field(default_factory=dict)
+    record: bool = False
 
     def with_arguments(self, assignments: list[str]) -> dict[str, str]:
         """The arguments' values: defaults, overridden by ``NAME:=VALUE`` assignments."""
@@ -84,7 +86,7 @@ class LaunchFile:
 def load_launch_file(path: str | Path) -> LaunchFile:
     raw = load_yaml(path)
     c = Checker(str(path))
-    c.keys(raw, "", {"processes"}, {"description", "arguments"})
+    c.keys(raw, "", {"processes"}, {"description", "arguments", "record"})
     arguments = raw.get("arguments") or {}
     if not isinstance(arguments, dict):
         c.fail("arguments", "expected a mapping NAME: default")
@@ -118,7 +120,8 @@ def load_launch_file(path: str | Path) -> LaunchFile:
         specs.append(spec)
     desc = raw.get("description", "")
     return LaunchFile(path=str(path), description=str(desc), processes=specs,
-                      arguments={k: str(v) for k, v in arguments.items()})
+                      arguments={k: str(v) for k, v in arguments.items()},
+                      record=c.boolean(raw.get("record", False), "record"))
 
 
 def resolve_command(spec: ProcessSpec, url: str, prefix: str,
@@ -288,7 +291,7 @@ def main(argv=None) -> int:
             sys.stderr.write(f"{PROG}: warning: {url} has ttl > 0: LCM traffic leaves this "
                              f"machine\n")
         log_path = None
-        if args.log or args.log_file:
+        if args.log or args.log_file or launch.record:
             log_path = Path(args.log_file) if args.log_file else default_log_path(
                 launch, Path(args.log_dir))
             log_path = log_path.absolute()  # the children start in the repository root

@@ -16,8 +16,7 @@ from controller_node import task
 from controller_node.pid import TUNED_GAINS, CascadedPID, load_gains
 from controller_node.policy_export import MLPPolicy
 
-ROOT = Path(__file__).resolve().parent.parent
-MODELS_DIR = ROOT / "models"
+MODELS_DIR = Path(__file__).resolve().parent / "models"  # package data: in every install
 SHIPPED_POLICIES = {"tqc-hp": MODELS_DIR / "tqc_hp" / "policy.safetensors",
                     "tqc-ea": MODELS_DIR / "tqc_ea" / "policy.safetensors"}
 

@@ -33,7 +33,6 @@ from controller_node.allocation import Allocator
 
 CONFIG_DIR = Path(__file__).resolve().parent / "config"
 TUNED_GAINS = CONFIG_DIR / "pid_tuned.yaml"
-START_GAINS = CONFIG_DIR / "pid_start.yaml"
 _LOOP_KEYS = {"kp", "ki", "kd", "integral_limit", "output_limit"}
 
 

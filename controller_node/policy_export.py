@@ -1,4 +1,5 @@
-"""Weights-only TQC/SAC/TD3 actor: export to safetensors and run with numpy alone.
+"""Weights-only TQC/SAC/TD3 actor, run with numpy alone (the export from SB3 is
+:mod:`learning.export`, so that the vehicle runtime never imports torch).
 
 The deterministic action of an SB3 squashed-Gaussian actor (TQC, SAC) is
 ``tanh(mu(latent_pi(obs)))``; of TD3's actor ``tanh(Linear(...))`` as the last layer.
@@ -22,43 +23,6 @@ from auvstack.errors import ConfigError
 from controller_node import task
 
 FORMAT = "mola-mlp-policy-v1"
-
-
-def actor_layers(model) -> list[tuple[np.ndarray, np.ndarray]]:
-    """(W, b) of each Linear layer of an SB3 actor, in order, as numpy."""
-    import torch.nn as nn
-
-    actor = model.actor if hasattr(model, "actor") else model.policy.actor
-    if hasattr(actor, "latent_pi"):  # TQC / SAC
-        modules = list(actor.latent_pi) + [actor.mu]
-    else:  # TD3: actor.mu is Sequential(..., Tanh)
-        modules = list(actor.mu)
-    linears = [m for m in modules if isinstance(m, nn.Linear)]
-    for m in modules:
-        if not isinstance(m, (nn.Linear, nn.ReLU, nn.Tanh, nn.Identity)):
-            raise ValueError(f"cannot export actor layer {type(m).__name__}")
-    return [(m.weight.detach().cpu().numpy().astype(np.float32),
-             m.bias.detach().cpu().numpy().astype(np.float32)) for m in linears]
-
-
-def export(model, path: str | Path, metadata: dict, obs_normalizer=None) -> Path:
-    """Write the actor of ``model``; ``obs_normalizer`` is the training ``VecNormalize``
-    (its statistics as they are now), or None."""
-    path = Path(path)
-    tensors = {}
-    for i, (w, b) in enumerate(actor_layers(model)):
-        tensors[f"layers.{i}.weight"] = w
-        tensors[f"layers.{i}.bias"] = b
-    meta = {"format": FORMAT, "metadata": json.dumps(metadata, sort_keys=True)}
-    if obs_normalizer is not None:
-        rms = obs_normalizer.obs_rms
-        tensors["obs_mean"] = np.asarray(rms.mean, dtype=np.float64)
-        tensors["obs_std"] = np.sqrt(np.asarray(rms.var, dtype=np.float64)
-                                     + obs_normalizer.epsilon)
-        meta["clip_obs"] = repr(float(obs_normalizer.clip_obs))
-    path.parent.mkdir(parents=True, exist_ok=True)
-    save_file(tensors, str(path), metadata=meta)
-    return path
 
 
 def restamp(src: str | Path, dest: str | Path, metadata: dict) -> Path:

@@ -20,7 +20,7 @@ import numpy as np
 from auvstack import RUNS_DIR
 from auvstack.cli import OneLineArgumentParser, run_main
 from auvstack.vehicle import load_vehicle
-from controller_node.controllers import load_controller
+from controller_node.controllers import MODELS_DIR, load_controller
 from evaluation.rollout import evaluate, fig3_index, paper_grid, rollout
 from power_monitor.model import PowerModel
 from sim_node import core
@@ -161,7 +161,7 @@ def training_curves(out: Path) -> None:
     fig, ax = plt.subplots(figsize=(7, 4))
     found = False
     for name in ("tqc_hp", "tqc_ea"):
-        path = ROOT / "models" / name / "progress.csv"
+        path = MODELS_DIR / name / "progress.csv"
         if not path.exists():
             continue
         found = True

@@ -1,11 +1,14 @@
 description: on the vehicle - no sim_node; the vehicle's own DVL, IMU and depth drivers (and the ESC bridge) publish the same channels
+record: true               # always record every channel (the recorder, into runs/logs/)
+arguments:
+  controller: pid          # pid, tqc-hp, tqc-ea, or a policy / gains path
+  vehicle: mola
+  initial_fix: "0,0,0"     # x,y,z (m, NED) where dead reckoning starts
 processes:
   - name: power
     command: ["{python}", "-m", "power_monitor", "--voltage", "16"]
     start_delay: 0.3
   - name: controller
-    command: ["{python}", "-m", "controller_node", "--controller", "pid", "--clock", "wall", "--nav", "dead-reckoning"]
+    # dead reckoning from DVL + IMU + depth: the only navigation a vehicle has
+    command: ["{python}", "-m", "controller_node", "--controller", "{controller}", "--vehicle", "{vehicle}", "--clock", "wall", "--nav", "dead-reckoning", "--initial-fix", "{initial_fix}"]
     respawn: true
-  - name: logger
-    command: ["lcm-logger", "-q", "-s", "--lcm-url={lcm_url}", "logs/hardware-%Y%m%d-%H%M%S.lcmlog"]
-    lcm_args: false

@@ -101,3 +101,12 @@ def start_lockstep_stack(procs: Procs, url: str, controller: str = "pid", noise:
 
 
 from evaluation.lcm_bus import Bus, run_lockstep_episode, sim_reset_msg  # noqa: E402,F401
+
+
+def pytest_collection_modifyitems(config, items):
+    """Tests that start real processes (LCM nodes, the launcher, a CLI run) or train a
+    policy are marked, so that ``make test-fast`` runs the in-process unit tests alone."""
+    for item in items:
+        fixtures = set(getattr(item, "fixturenames", ()))
+        if fixtures & {"procs", "lcm_url"} or item.get_closest_marker("training"):
+            item.add_marker(pytest.mark.processes)

@@ -60,7 +60,7 @@ def test_non_physical_centre_of_gravity_is_rejected(tmp_path):
     (["-m", "controller_node", "--controller", "model.zip"], "unpickle"),
     (["-m", "controller_node", "--stale-timeout", "-1"], "stale"),
     (["-m", "power_monitor", "--mode", "guess"], "--mode"),
-    (["-m", "controller_node.train", "--config", "/tmp/none.yaml"], "none.yaml"),
+    (["-m", "learning.train", "--config", "/tmp/none.yaml"], "none.yaml"),
     (["-m", "auvstack.recorder", "/nonexistent/dir/x.lcmlog"], "/nonexistent/dir"),
     (["-m", "auvstack.recorder", "--flush-interval", "0", "/tmp/x.lcmlog"], "--flush-interval"),
 ])

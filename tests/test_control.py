@@ -10,7 +10,8 @@ from auvstack.rotations import attitude_error, euler_to_quat, quat_to_rotmat
 from auvstack.t200 import ThrustInverse, load_table, thrust_from_pwm
 from auvstack.vehicle import load_vehicle
 from controller_node.allocation import Allocator
-from controller_node.pid import START_GAINS, CascadedPID, load_gains
+from controller_node.pid import CascadedPID, load_gains
+from learning.tune import START_GAINS
 
 
 @pytest.fixture(scope="module")

@@ -1,4 +1,4 @@
-"""PID-seeded TQC (controller_node.demonstrations): data, cloning, the regularised actor."""
+"""PID-seeded TQC (learning.demonstrations): data, cloning, the regularised actor."""
 
 from __future__ import annotations
 
@@ -9,9 +9,10 @@ import pytest
 
 from auvstack.config import Checker
 from auvstack.errors import ConfigError
-from controller_node import demonstrations as dm
-from controller_node import task, train
-from controller_node.env import EnvConfig
+from controller_node import task
+from learning import demonstrations as dm
+from learning import train
+from learning.env import EnvConfig
 from tests.test_env import tiny_training_config
 
 SHORT = EnvConfig(reward="tqc-hp", reward_scale=0.1, start_distribution="wide",
@@ -56,7 +57,7 @@ def test_dagger_flights_fly_the_learner_and_keep_the_pids_labels():
 def test_behaviour_cloning_fits_the_pid_and_fills_the_replay_buffer(tmp_path):
     from stable_baselines3.common.buffers import ReplayBuffer
 
-    from controller_node.env import AUVVecEnv
+    from learning.env import AUVVecEnv
 
     cfg = tiny_training_config(tmp_path / "c.yaml", net_arch=[32, 32])
     env = AUVVecEnv(2, SHORT, seed=1)
@@ -169,7 +170,7 @@ def test_seeded_training_runs_records_and_resumes(tmp_path, capsys, monkeypatch)
     tiny_training_config(path, total_env_steps=400, learning_starts=0, checkpoint_every=200,
                          ent_coef="auto_0.01", demonstrations=DEMO_BLOCK)
     out = tmp_path / "run"
-    assert train.main(["--config", str(path), "--out", str(out), "--no-ship"]) == 0
+    assert train.main(["--config", str(path), "--out", str(out)]) == 0
     meta = json.loads((out / "meta.json").read_text())
     seeded = meta["demonstrations"]
     assert seeded["transitions"] == 2 * 2 * 800  # PID + one DAgger flight set, 2 envs
@@ -177,7 +178,7 @@ def test_seeded_training_runs_records_and_resumes(tmp_path, capsys, monkeypatch)
     assert (out / "demonstrations.npz").exists()
     assert "DAgger 1" in capsys.readouterr().err
     checkout["commit"] = "at-resume"  # a later checkout resumes the run
-    assert train.main(["--config", str(path), "--out", str(out), "--no-ship", "--resume",
+    assert train.main(["--config", str(path), "--out", str(out), "--resume",
                        "--total-steps", "600"]) == 0
     resumed = json.loads((out / "meta.json").read_text())
     assert resumed["env_steps"] >= 600
@@ -196,7 +197,7 @@ def test_seeded_training_runs_records_and_resumes(tmp_path, capsys, monkeypatch)
     # TD3 has no stochastic actor to clone into.
     bad = tmp_path / "bad.yaml"
     tiny_training_config(bad, algo="td3", demonstrations=DEMO_BLOCK)
-    assert train.main(["--config", str(bad), "--no-ship"]) == 2
+    assert train.main(["--config", str(bad)]) == 2
     assert "demonstrations" in capsys.readouterr().err
 
 
@@ -236,20 +237,17 @@ def test_slower_demonstrator_scales_only_the_commanded_twist_limit():
 
 
 def test_demonstrator_gains_file_sets_the_demonstrating_pid(tmp_path):
-    import sys
 
     from auvstack.vehicle import load_vehicle
     from controller_node.pid import TUNED_GAINS, load_gains
-
-    sys.path.insert(0, str(dm.ROOT / "tools"))
-    import pid_demonstrator
+    from learning import pid_demonstrator
 
     vehicle = load_vehicle("mola")
     cfg = dm.DemoConfig.from_config(
-        {**DEMO_BLOCK, "demonstrator_gains": "controller_node/config/pid_demo_hp.yaml"},
+        {**DEMO_BLOCK, "demonstrator_gains": "learning/config/pid_demo_hp.yaml"},
         Checker("x.yaml"))
     stiff = cfg.demonstrator(vehicle).pid.gains
-    # The committed file is what tools/pid_demonstrator.py writes from the tuned gains.
+    # The committed file is what learning/pid_demonstrator.py writes from the tuned gains.
     expected = pid_demonstrator.stiff_gains(load_gains(TUNED_GAINS))
     np.testing.assert_allclose(stiff.as_vector(), expected.as_vector())
     np.testing.assert_allclose(stiff.outer.output_limit, expected.outer.output_limit)
@@ -323,5 +321,5 @@ def test_q_filter_keeps_the_pull_only_where_the_critics_prefer_the_demonstration
     path = tmp_path / "q.yaml"
     tiny_training_config(path, total_env_steps=400, learning_starts=0, checkpoint_every=0,
                          ent_coef="auto_0.01", demonstrations={**DEMO_BLOCK, "bc_q_filter": True})
-    assert train.main(["--config", str(path), "--out", str(tmp_path / "run"), "--no-ship"]) == 0
+    assert train.main(["--config", str(path), "--out", str(tmp_path / "run")]) == 0
     assert "Q filter kept" in capsys.readouterr().err  # the progress line reports the share

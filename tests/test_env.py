@@ -7,8 +7,9 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 from controller_node import task
-from controller_node.env import AUVEnv, AUVVecEnv, EnvConfig
-from controller_node.policy_export import MLPPolicy, export
+from controller_node.policy_export import MLPPolicy
+from learning.env import AUVEnv, AUVVecEnv, EnvConfig
+from learning.export import export
 
 
 def tiny_training_config(path, **overrides) -> dict:
@@ -16,9 +17,9 @@ def tiny_training_config(path, **overrides) -> dict:
     written as YAML to ``path``; returns the dict."""
     import yaml
 
-    from controller_node import train
+    from learning import train
 
-    cfg = yaml.safe_load((train.ROOT / "controller_node/config/ablation_v2_hp.yaml").read_text())
+    cfg = yaml.safe_load((train.ROOT / "results/ablation/v2_hp.yaml").read_text())
     cfg.update(n_envs=2, gradient_steps=1, batch_size=32, buffer_size=5000,
                net_arch=[16, 16], n_quantiles=5, log_every=400)
     cfg.update(overrides)
@@ -103,11 +104,11 @@ def test_domain_randomization_changes_parameters():
 
 
 def test_training_checkpoints_and_resumes(tmp_path):
-    """controller_node.train: a checkpoint mid-run, then --resume continues from it (the
+    """learning.train: a checkpoint mid-run, then --resume continues from it (the
     env-step count, the CSV log and the wall time carry over)."""
     import json
 
-    from controller_node import train
+    from learning import train
 
     path = tmp_path / "cfg.yaml"
     # 2 envs x 800 steps: each run segment ends one 800-step episode per env (a CSV row).
@@ -115,11 +116,11 @@ def test_training_checkpoints_and_resumes(tmp_path):
                          checkpoint_every=800, name="resume-test",
                          normalize_observations=True)  # its statistics resume too
     out = tmp_path / "run"
-    assert train.main(["--config", str(path), "--out", str(out), "--no-ship"]) == 0
+    assert train.main(["--config", str(path), "--out", str(out)]) == 0
     first = json.loads((out / "checkpoint.json").read_text())
     assert (out / "vecnormalize.pkl").exists()
     assert first["env_steps"] >= 800 and first["wall_time_s"] > 0
-    assert train.main(["--config", str(path), "--out", str(out), "--no-ship", "--resume",
+    assert train.main(["--config", str(path), "--out", str(out), "--resume",
                        "--total-steps", "3200"]) == 0
     meta = json.loads((out / "meta.json").read_text())
     assert meta["env_steps"] == 3200 and meta["wall_time_s"] >= first["wall_time_s"]
@@ -141,13 +142,13 @@ def test_a_snapshot_ships_as_if_training_had_stopped_there(tmp_path, capsys):
 
     from sb3_contrib import TQC
 
-    from controller_node import train
+    from learning import train
 
     path = tmp_path / "cfg.yaml"
     tiny_training_config(path, total_env_steps=2000, learning_starts=200,
                          checkpoint_every=800, name="snap-test")
     out = tmp_path / "run"
-    assert train.main(["--config", str(path), "--out", str(out), "--no-ship"]) == 0
+    assert train.main(["--config", str(path), "--out", str(out)]) == 0
     ckpt = json.loads((out / "checkpoint.json").read_text())
     n = ckpt["env_steps"]
     cfg = train.load_config(str(path))
@@ -177,7 +178,7 @@ def test_wall_time_budget_stops_training_early(tmp_path, monkeypatch):
     from, not the one checked out when it ended (a run of an hour outlives commits)."""
     import json
 
-    from controller_node import train
+    from learning import train
 
     checkout = {"commit": "at-start"}
     monkeypatch.setattr(train, "git_commit", lambda: checkout["commit"])
@@ -192,7 +193,7 @@ def test_wall_time_budget_stops_training_early(tmp_path, monkeypatch):
     tiny_training_config(path, total_env_steps=100_000, learning_starts=50,
                          checkpoint_every=0, name="budget-test", max_wall_time_s=1.0)
     out = tmp_path / "run"
-    assert train.main(["--config", str(path), "--out", str(out), "--no-ship"]) == 0
+    assert train.main(["--config", str(path), "--out", str(out)]) == 0
     meta = json.loads((out / "meta.json").read_text())
     assert 0 < meta["env_steps"] < 100_000 and 1.0 <= meta["wall_time_s"] < 30
     assert meta["git_commit"] == "at-start"
@@ -203,20 +204,19 @@ def test_init_from_starts_with_the_source_networks(tmp_path, capsys):
     missing file is one line naming the file or key (exit 2)."""
     import yaml
 
-    from controller_node import train
+    from learning import train
 
     src_cfg = tmp_path / "src.yaml"
     cfg = tiny_training_config(src_cfg, total_env_steps=800, learning_starts=100,
                                checkpoint_every=0, name="source",
                                normalize_observations=False)
-    assert train.main(["--config", str(src_cfg), "--out", str(tmp_path / "src"), "--no-ship"]) == 0
+    assert train.main(["--config", str(src_cfg), "--out", str(tmp_path / "src")]) == 0
     # No gradient step in the fine-tuning run (learning_starts > budget): same actor.
     cfg.update(name="tuned", init_from=str(tmp_path / "src" / "final_model.zip"),
                learning_starts=10_000, env={**cfg["env"], "reward": "tqc-ea"})
     tuned_cfg = tmp_path / "tuned.yaml"
     tuned_cfg.write_text(yaml.safe_dump(cfg))
-    assert train.main(["--config", str(tuned_cfg), "--out", str(tmp_path / "tuned"),
-                       "--no-ship"]) == 0
+    assert train.main(["--config", str(tuned_cfg), "--out", str(tmp_path / "tuned")]) == 0
     obs = np.random.default_rng(0).uniform(-1, 1, (100, 20)).astype(np.float32)
     src = MLPPolicy.load(tmp_path / "src" / "policy.safetensors")
     tuned = MLPPolicy.load(tmp_path / "tuned" / "policy.safetensors")
@@ -233,7 +233,7 @@ def test_init_from_starts_with_the_source_networks(tmp_path, capsys):
             cfg["init_from"] = str(tmp_path / "nsrc" / "final_model.zip")
         (tmp_path / "n.yaml").write_text(yaml.safe_dump(cfg))
         assert train.main(["--config", str(tmp_path / "n.yaml"), "--out",
-                           str(tmp_path / f"n{name}"), "--no-ship"]) == 0
+                           str(tmp_path / f"n{name}")]) == 0
     counts = [VecNormalize.load(str(tmp_path / f"n{name}" / "final_vecnormalize.pkl"),
                                 AUVVecEnv(1, EnvConfig())).obs_rms.count
               for name in ("src", "tuned")]
@@ -241,25 +241,23 @@ def test_init_from_starts_with_the_source_networks(tmp_path, capsys):
     capsys.readouterr()
     cfg.update(normalize_observations=False)  # a normalised source into a raw-obs run
     tuned_cfg.write_text(yaml.safe_dump(cfg))
-    assert train.main(["--config", str(tuned_cfg), "--out", str(tmp_path / "mix"),
-                       "--no-ship"]) == 2
+    assert train.main(["--config", str(tuned_cfg), "--out", str(tmp_path / "mix")]) == 2
     assert "normalize_observations" in capsys.readouterr().err
     cfg.update(init_from=str(tmp_path / "src" / "final_model.zip"))
     cfg.update(net_arch=[8, 8])
     tuned_cfg.write_text(yaml.safe_dump(cfg))
-    assert train.main(["--config", str(tuned_cfg), "--out", str(tmp_path / "bad"),
-                       "--no-ship"]) == 2
+    assert train.main(["--config", str(tuned_cfg), "--out", str(tmp_path / "bad")]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "final_model.zip" in err and "net_arch" in err
     cfg.update(net_arch=[16, 16], init_from=str(tmp_path / "missing.zip"))
     tuned_cfg.write_text(yaml.safe_dump(cfg))
-    assert train.main(["--config", str(tuned_cfg), "--no-ship"]) == 2
+    assert train.main(["--config", str(tuned_cfg)]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "init_from" in err
 
 
 def test_learning_rate_ramps_linearly_to_its_final_value():
-    from controller_node.train import learning_rate_schedule
+    from learning.train import learning_rate_schedule
 
     assert learning_rate_schedule({"learning_rate": 5e-4}) == 5e-4
     ramp = learning_rate_schedule({"learning_rate": 5e-4, "learning_rate_final": 5e-5})
@@ -273,13 +271,13 @@ def test_observation_normalisation_travels_in_the_export(tmp_path):
     from sb3_contrib import TQC
     from stable_baselines3.common.vec_env import VecNormalize
 
-    from controller_node import train
+    from learning import train
 
     path = tmp_path / "cfg.yaml"
     tiny_training_config(path, n_envs=4, total_env_steps=2000, learning_starts=200,
                          checkpoint_every=1000, name="norm", normalize_observations=True)
     out = tmp_path / "run"
-    assert train.main(["--config", str(path), "--out", str(out), "--no-ship"]) == 0
+    assert train.main(["--config", str(path), "--out", str(out)]) == 0
     model = TQC.load(out / "final_model.zip", device="cpu")
     norm = VecNormalize.load(str(out / "final_vecnormalize.pkl"), AUVVecEnv(1, EnvConfig()))
     policy = MLPPolicy.load(out / "policy.safetensors")
@@ -294,7 +292,7 @@ def test_observation_normalisation_travels_in_the_export(tmp_path):
 def test_n_step_returns_train_and_a_bad_value_is_one_line(tmp_path, capsys):
     from stable_baselines3.common.buffers import NStepReplayBuffer
 
-    from controller_node import train
+    from learning import train
 
     path = tmp_path / "n.yaml"
     tiny_training_config(path, total_env_steps=300, learning_starts=100, n_steps=3)
@@ -302,15 +300,15 @@ def test_n_step_returns_train_and_a_bad_value_is_one_line(tmp_path, capsys):
     model = train.make_model(cfg, AUVVecEnv(cfg["n_envs"], EnvConfig(**cfg["env"])), None)
     assert isinstance(model.replay_buffer, NStepReplayBuffer)
     assert model.replay_buffer.n_steps == 3
-    assert train.main(["--config", str(path), "--out", str(tmp_path / "run"), "--no-ship"]) == 0
+    assert train.main(["--config", str(path), "--out", str(tmp_path / "run")]) == 0
     tiny_training_config(path, n_steps=0)
-    assert train.main(["--config", str(path), "--no-ship"]) == 2
+    assert train.main(["--config", str(path)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "n_steps" in err[0]
 
 
 def test_target_entropy_reaches_sb3_and_a_bad_value_is_one_line(tmp_path, capsys):
-    from controller_node import train
+    from learning import train
 
     path = tmp_path / "e.yaml"
     tiny_training_config(path)
@@ -322,7 +320,7 @@ def test_target_entropy_reaches_sb3_and_a_bad_value_is_one_line(tmp_path, capsys
     model = train.make_model(cfg, AUVVecEnv(cfg["n_envs"], EnvConfig(**cfg["env"])), None)
     assert model.target_entropy == -16.0
     tiny_training_config(path, target_entropy="low")
-    assert train.main(["--config", str(path), "--no-ship"]) == 2
+    assert train.main(["--config", str(path)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "target_entropy" in err[0]
 
@@ -331,11 +329,11 @@ def test_target_entropy_reaches_sb3_and_a_bad_value_is_one_line(tmp_path, capsys
                                         ("gradient_steps", 2.5), ("seed", "1")])
 def test_a_bad_integer_setting_is_one_line_naming_it(tmp_path, capsys, key, value):
     """Booleans are ints to Python; `n_envs: true` must not train one environment."""
-    from controller_node import train
+    from learning import train
 
     path = tmp_path / "i.yaml"
     tiny_training_config(path, **{key: value})
-    assert train.main(["--config", str(path), "--no-ship"]) == 2
+    assert train.main(["--config", str(path)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and key in err[0]
 
@@ -343,8 +341,8 @@ def test_a_bad_integer_setting_is_one_line_naming_it(tmp_path, capsys, key, valu
 def test_actor_and_critics_can_have_their_own_widths(tmp_path, capsys):
     """net_arch {pi, qf}: the actor gets pi's layers and the critics qf's (SB3's dict), the
     export carries the actor's; any other shape is one line naming net_arch."""
-    from controller_node import train
-    from controller_node.policy_export import actor_layers
+    from learning import train
+    from learning.export import actor_layers
 
     path = tmp_path / "w.yaml"
     tiny_training_config(path, net_arch={"pi": [24, 12], "qf": [16, 16]})
@@ -355,6 +353,6 @@ def test_actor_and_critics_can_have_their_own_widths(tmp_path, capsys):
     assert [m.out_features for m in critic if hasattr(m, "out_features")] == [16, 16, 5]
     for bad in ({"pi": [24]}, {"pi": [24], "qf": [True]}, [16, 0]):
         tiny_training_config(path, net_arch=bad)
-        assert train.main(["--config", str(path), "--no-ship"]) == 2
+        assert train.main(["--config", str(path)]) == 2
         err = capsys.readouterr().err.strip().splitlines()
         assert len(err) == 1 and "net_arch" in err[0]

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from controller_node import task
+from controller_node.controllers import SHIPPED_POLICIES
 from evaluation.rollout import Trajectories, paper_return
 
 
@@ -25,12 +26,9 @@ def test_paper_return_sums_the_training_reward_by_hand():
 
 
 def test_reward_terms_split_the_return_by_hand():
-    """tools/reward_terms.py: each of eq. 5's terms alone, summing to the return."""
-    import sys
-    from pathlib import Path
+    """evaluation/analysis/reward_terms.py: each of eq. 5's terms alone, summing to the return."""
 
-    sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tools"))
-    import reward_terms
+    from evaluation.analysis import reward_terms
 
     pos_err = np.array([[[1.0, 0, 0]], [[0.5, 0, 0]], [[0.0, -2.0, 0]]])
     att_err = np.array([[[0.0, 0, 0]], [[0.0, 0, 0.3]], [[0.0, 0, 0]]])
@@ -46,12 +44,9 @@ def test_reward_terms_split_the_return_by_hand():
 
 
 def test_level_translation_takes_only_the_level_starts_by_hand(monkeypatch):
-    """tools/reward_terms.py: the tilt made while translating, over zero-attitude starts."""
-    import sys
-    from pathlib import Path
+    """reward_terms: the tilt made while translating, over zero-attitude starts."""
 
-    sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tools"))
-    import reward_terms
+    from evaluation.analysis import reward_terms
 
     monkeypatch.setattr(reward_terms, "TRANSLATION_STEPS", (1, 2))
     starts = np.array([[5.0, 0, 4, 0, 0, 0], [0.0, 5, 4, 0.5, 0, 0]])
@@ -72,17 +67,16 @@ def test_level_translation_takes_only_the_level_starts_by_hand(monkeypatch):
 
 
 def test_curve_tables_a_run_against_the_pid(tmp_path):
-    """evaluation.curve: one row per snapshot plus the PID's, returns included; a path
+    """learning.curve: one row per snapshot plus the PID's, returns included; a path
     that is not a run folder exits 2 with one line."""
     import shutil
-    from pathlib import Path
 
-    from evaluation import curve
+    from learning import curve
 
     assert curve.main([str(tmp_path / "nowhere")]) == 2
     run = tmp_path / "run"
     (run / "snapshots").mkdir(parents=True)
-    shipped = Path(__file__).resolve().parent.parent / "models/tqc_hp/policy.safetensors"
+    shipped = SHIPPED_POLICIES["tqc-hp"]
     shutil.copy2(shipped, run / "snapshots" / "policy_400000.safetensors")
     lines = curve.table(run).splitlines()
     assert len(lines) == 4 and lines[2].startswith("| tuned PID |")

@@ -1,13 +1,10 @@
-"""tools/heave_start.py: the z RMSE split and the first heave command."""
+"""evaluation/analysis/heave_start.py: the z RMSE split and the first heave command."""
 
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tools"))
-import heave_start  # noqa: E402
+from evaluation.analysis import heave_start
 
 
 def test_split_by_start_depth_and_the_pids_symmetric_heave_command():

@@ -1,13 +1,10 @@
-"""tools/late_settling.py: late episodes and the hold's peak errors."""
+"""evaluation/analysis/late_settling.py: late episodes and the hold's peak errors."""
 
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tools"))
-import late_settling  # noqa: E402
+from evaluation.analysis import late_settling
 
 
 def test_an_attitude_excursion_late_in_the_hold_is_found_and_timed():

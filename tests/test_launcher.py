@@ -175,3 +175,16 @@ def test_launch_arguments_replace_their_defaults_and_unknown_ones_exit_2(tmp_pat
     for bad, needle in (("colour:=red", "colour"), ("controller=pid", "NAME:=VALUE")):
         r = run_cli("-m", "auvstack.launcher", str(ROOT / "launch" / "sim.yaml"), bad)
         assert r.returncode == 2 and needle in r.stderr and len(r.stderr.splitlines()) == 1
+
+
+def test_the_hardware_launch_records_and_navigates_by_dead_reckoning_only():
+    from auvstack.launcher import load_launch_file, resolve_command
+
+    lf = load_launch_file(ROOT / "launch" / "hardware.yaml")
+    assert lf.record and "logger" not in [p.name for p in lf.processes]
+    ctrl = next(p for p in lf.processes if p.name == "controller")
+    cmd = resolve_command(ctrl, "udpm://239.255.1.1:7667?ttl=0", "MOLA",
+                          lf.with_arguments(["initial_fix:=1,2,0.5"]))
+    assert cmd[cmd.index("--nav") + 1] == "dead-reckoning"
+    assert cmd[cmd.index("--initial-fix") + 1] == "1,2,0.5"
+    assert "nav" not in lf.arguments  # no way to start the vehicle on ground truth

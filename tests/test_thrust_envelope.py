@@ -1,13 +1,10 @@
-"""tools/thrust_envelope.py: the pure-force envelope, by hand and for MOLA."""
+"""evaluation/analysis/thrust_envelope.py: the pure-force envelope, by hand and for MOLA."""
 
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tools"))
-import thrust_envelope  # noqa: E402
+from evaluation.analysis import thrust_envelope
 
 
 def test_max_pure_force_by_hand():

@@ -71,7 +71,7 @@ inner:
   - 30.0
   - 30.0
 tuning:
-  procedure: scipy.optimize.differential_evolution over 12 structured factors (controller_node/tune.py
+  procedure: scipy.optimize.differential_evolution over 12 structured factors (learning/tune.py
     docstring)
   seed: 0
   starts: 64

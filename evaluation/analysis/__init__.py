@@ -1,0 +1,1 @@
+"""Offline analyses of rollouts on the batched core: ``python -m evaluation.analysis.NAME``."""

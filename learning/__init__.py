@@ -1,0 +1,12 @@
+"""The RL lab: the training environment, TQC/SAC/TD3 training seeded by a PID's flights,
+PID tuning and the demonstrator's design. Apart from the vehicle runtime
+(controller_node), which never imports it; install with the ``[train]`` extra.
+
+Training configs name repository files (demonstrator gains, ``init_from``) relative to
+``REPO_ROOT``, so that a config works in every clone; runs write under ``runs/``.
+"""
+
+from pathlib import Path
+
+REPO_ROOT = Path(__file__).resolve().parent.parent
+CONFIG_DIR = Path(__file__).resolve().parent / "config"

@@ -1,0 +1,594 @@
+"""Train TQC (or SAC / TD3 for the paper's Fig. 2) on the batched AUV environment.
+
+    python -m learning.train --config learning/config/train_tqc_hp.yaml
+        [--resume] [--total-steps N] [--out DIR]
+
+Writes to ``runs/<name>/`` (never into the shipped policies: ``--ship`` copies a
+finished run into ``controller_node/models/``): ``progress.csv`` (episode reward, losses
+per log interval), checkpoints (model + replay buffer, for ``--resume``), and at the end the
+weights-only export ``policy.safetensors`` with ``meta.json`` (config, seed, steps,
+wall time, the git commit it started from). A progress line with ETA goes to stderr.
+
+Optional config keys: ``max_wall_time_s`` (stop at the first step past it),
+``learning_rate_final`` (linear ramp), ``normalize_observations`` (SB3 VecNormalize on
+the observation; its frozen statistics travel in the exported policy), ``init_from``
+(start from another run's SB3 checkpoint), ``n_steps`` (n-step TD targets),
+``target_entropy`` (TQC/SAC's automatic-α target, default -8), ``demonstrations`` (seed
+TQC with the tuned PID's flights: :mod:`learning.demonstrations`; its wall time
+is the run's). A weights-only snapshot of the actor is written at every checkpoint to ``snapshots/``
+(``python -m learning.curve``).
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import subprocess
+import sys
+import time
+from collections import deque
+from pathlib import Path
+
+import numpy as np
+
+from auvstack import RUNS_DIR
+from auvstack.cli import OneLineArgumentParser, run_main
+from auvstack.config import Checker, load_yaml
+from auvstack.errors import ConfigError
+from controller_node import policy_export
+from controller_node.controllers import MODELS_DIR
+from learning import REPO_ROOT as ROOT
+from learning.env import AUVVecEnv, EnvConfig
+from learning.export import export
+from learning.snapshots import run_snapshots, snapshot_file
+
+NORMALIZER_FILE = "vecnormalize.pkl"  # VecNormalize statistics beside each checkpoint
+
+
+_KEYS = {"name", "algo", "seed", "n_envs", "total_env_steps", "gradient_steps", "batch_size",
+         "learning_rate", "buffer_size", "learning_starts", "gamma", "tau", "net_arch",
+         "torch_threads", "checkpoint_every", "log_every", "env"}
+_OPTIONAL = {"top_quantiles_to_drop_per_net", "n_quantiles", "n_critics", "ent_coef",
+             "action_noise_std", "max_wall_time_s", "init_from", "learning_rate_final",
+             "normalize_observations", "demonstrations", "n_steps", "target_entropy"}
+_ENV_KEYS = {"reward", "reward_scale", "start_distribution", "domain_randomization"}
+
+
+def merged(base: dict, override: dict) -> dict:
+    """``override`` on top of ``base``: mappings merge key by key, other values replace,
+    and ``null`` removes the key (e.g. ``demonstrations: null`` trains from scratch)."""
+    out = dict(base)
+    for key, value in override.items():
+        if value is None:
+            out.pop(key, None)
+        elif isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = merged(out[key], value)
+        else:
+            out[key] = value
+    return out
+
+
+def resolve_bases(path: str, seen: tuple = ()) -> dict:
+    """A config file with its ``base:`` chain applied (``base`` names a config file
+    relative to the repository root, like every path in a config)."""
+    raw = load_yaml(path)
+    if "base" not in raw:
+        return raw
+    c = Checker(path)
+    base = c.repo_file(raw.pop("base"), "base", ROOT, "a training config")
+    if base.resolve() in seen:
+        c.fail("base", f"{base} is a base of itself")
+    return merged(resolve_bases(str(base), (*seen, base.resolve())), raw)
+
+
+def apply_overrides(cfg: dict, overrides: list[str], source: str = "--set") -> dict:
+    """``key.sub=value`` assignments (values in YAML: ``true``, ``3e-4``, ``[400, 300]``)."""
+    import yaml
+
+    for item in overrides:
+        key, sep, text = item.partition("=")
+        if not sep or not key:
+            raise ConfigError(f"{source} '{item}': expected KEY=VALUE, e.g. env.reward=tqc-ea")
+        try:
+            value = yaml.safe_load(text)
+        except yaml.YAMLError:
+            raise ConfigError(f"{source} '{item}': the value is not YAML") from None
+        *parents, leaf = key.split(".")
+        node: dict = {}
+        nested = node
+        for name in parents:
+            nested = nested.setdefault(name, {})
+        nested[leaf] = value
+        cfg = merged(cfg, node)
+    return cfg
+
+
+def load_config(path: str, overrides: list[str] = ()) -> dict:
+    """A training config, its ``base:`` chain and ``overrides`` applied, checked; every
+    problem is a one-line ConfigError naming the file (or ``--set``) and the key."""
+    raw = apply_overrides(resolve_bases(path), list(overrides))
+    c = Checker(path + (f" with --set {' '.join(overrides)}" if overrides else ""))
+    c.keys(raw, "", _KEYS, _OPTIONAL)
+    if raw["algo"] not in ("tqc", "sac", "td3"):
+        c.fail("algo", "must be tqc, sac or td3")
+    if "n_steps" in raw:  # 1 = one-step TD
+        c.integer(raw["n_steps"], "n_steps", minimum=1)
+    if "target_entropy" in raw:  # SB3's default: -(number of actions)
+        if raw["algo"] == "td3":
+            c.fail("target_entropy", "works with algo tqc or sac (TD3 has no entropy term)")
+        c.number(raw["target_entropy"], "target_entropy")
+    for k in ("seed", "n_envs", "total_env_steps", "gradient_steps", "batch_size",
+              "buffer_size", "learning_starts", "torch_threads", "checkpoint_every", "log_every"):
+        c.integer(raw[k], k)  # rejects booleans, which are ints to Python
+    for k in ("learning_rate", "gamma", "tau"):
+        c.number(raw[k], k, positive=True)
+    for k in ("action_noise_std", "max_wall_time_s", "learning_rate_final"):
+        if k in raw:
+            c.number(raw[k], k, positive=True)
+    def widths(value) -> bool:
+        return isinstance(value, list) and all(
+            isinstance(x, int) and not isinstance(x, bool) and x > 0 for x in value)
+
+    arch = raw["net_arch"]
+    # a list: actor and critics alike; {pi: [...], qf: [...]}: SB3's separate widths
+    if not (widths(arch) or (isinstance(arch, dict) and set(arch) == {"pi", "qf"}
+                             and widths(arch["pi"]) and widths(arch["qf"]))):
+        c.fail("net_arch", "must be a list of positive layer widths, or {pi: [...], qf: "
+                           "[...]} for the actor's and the critics' own")
+    c.keys(raw["env"], "env", set(), _ENV_KEYS)
+    for key, value in raw["env"].items():
+        try:
+            EnvConfig(**{key: value}).validate()
+        except (ValueError, TypeError) as err:
+            c.fail(f"env.{key}", str(err))
+    if "domain_randomization" in raw["env"]:
+        c.boolean(raw["env"]["domain_randomization"], "env.domain_randomization")
+    c.boolean(raw.get("normalize_observations", False), "normalize_observations")
+    if "init_from" in raw:
+        c.repo_file(raw["init_from"], "init_from", ROOT, "an SB3 checkpoint .zip")
+    if "demonstrations" in raw:
+        from learning.demonstrations import DemoConfig
+
+        if raw["algo"] == "td3" or raw.get("normalize_observations") or "init_from" in raw:
+            c.fail("demonstrations", "works with algo tqc or sac, without "
+                                     "normalize_observations and without init_from")
+        DemoConfig.from_config(raw["demonstrations"], c)  # validates; stays a dict for meta
+    return raw
+
+
+def init_from(model, cfg: dict, normalizer=None) -> dict:
+    """Start ``model`` from another run's networks (actor, critics, target critics and the
+    entropy coefficient) and, with ``normalize_observations``, its observation statistics
+    (saved beside the .zip); the optimisers and the replay buffer start fresh, because the
+    reward may differ (TQC-EA fine-tuned from TQC-HP). Returns what meta.json records."""
+    import torch
+
+    cls = type(model)
+    src_path = ROOT / cfg["init_from"]
+    stats = src_path.with_name(("final_" if src_path.name.startswith("final") else "")
+                               + NORMALIZER_FILE)
+    if (normalizer is not None) != stats.exists():
+        raise ConfigError(f"init_from: normalize_observations is "
+                          f"{normalizer is not None} here but the source run "
+                          f"{'has' if stats.exists() else 'has no'} {stats.name}",
+                          source=str(src_path))
+    if normalizer is not None:
+        from stable_baselines3.common.vec_env import VecNormalize
+
+        normalizer.obs_rms = VecNormalize.load(str(stats), normalizer.venv).obs_rms
+    src = cls.load(src_path, device="cpu")
+    try:
+        model.policy.load_state_dict(src.policy.state_dict())
+    except RuntimeError as exc:
+        raise ConfigError(f"init_from network does not match net_arch/n_quantiles/n_critics: "
+                          f"{str(exc).splitlines()[0]}", source=str(src_path)) from None
+    if getattr(src, "log_ent_coef", None) is not None and model.log_ent_coef is not None:
+        with torch.no_grad():
+            model.log_ent_coef.copy_(src.log_ent_coef)
+    info = {"init_from": cfg["init_from"]}
+    meta = src_path.parent / "meta.json"
+    if meta.exists():
+        m = json.loads(meta.read_text())
+        info.update(init_from_env_steps=m.get("env_steps"),
+                    init_from_wall_time_s=m.get("wall_time_s"))
+    return info
+
+
+def git_commit() -> str:
+    try:
+        return subprocess.run(["git", "rev-parse", "HEAD"], cwd=ROOT, capture_output=True,
+                              text=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
+def learning_rate_schedule(cfg: dict):
+    """``learning_rate``, or with ``learning_rate_final`` a linear ramp from one to the
+    other over ``total_env_steps`` (SB3 passes the fraction of the budget remaining)."""
+    start = float(cfg["learning_rate"])
+    if "learning_rate_final" not in cfg:
+        return start
+    final = float(cfg["learning_rate_final"])
+    return lambda remaining: final + (start - final) * remaining
+
+
+def net_arch(cfg: dict) -> list | dict:
+    """SB3's ``net_arch``: one list for actor and critics, or {pi, qf} for each its own."""
+    arch = cfg["net_arch"]
+    return ({"pi": list(arch["pi"]), "qf": list(arch["qf"])} if isinstance(arch, dict)
+            else list(arch))
+
+
+def make_model(cfg: dict, env, tensorboard_dir: str | None):
+    import torch
+    from sb3_contrib import TQC
+    from stable_baselines3 import SAC, TD3
+
+    torch.set_num_threads(max(1, cfg["torch_threads"]))
+    common = dict(
+        learning_rate=learning_rate_schedule(cfg), buffer_size=cfg["buffer_size"],
+        learning_starts=cfg["learning_starts"], batch_size=cfg["batch_size"],
+        tau=cfg["tau"], gamma=cfg["gamma"], train_freq=1, gradient_steps=cfg["gradient_steps"],
+        n_steps=cfg.get("n_steps", 1),  # n-step TD targets (SB3's NStepReplayBuffer)
+        policy_kwargs=dict(net_arch=net_arch(cfg)), seed=cfg["seed"], verbose=0,
+        tensorboard_log=tensorboard_dir, device="cpu",
+    )
+    # the automatic α (Haarnoja et al. 2018) drives the policy's entropy to target_entropy
+    entropy = dict(ent_coef=cfg.get("ent_coef", "auto"),
+                   target_entropy=float(cfg.get("target_entropy", -env.action_space.shape[0])))
+    if cfg["algo"] == "tqc":
+        pk = common["policy_kwargs"]
+        pk["n_quantiles"] = cfg.get("n_quantiles", 25)
+        pk["n_critics"] = cfg.get("n_critics", 2)
+        return TQC("MlpPolicy", env, top_quantiles_to_drop_per_net=cfg.get(
+            "top_quantiles_to_drop_per_net", 2), **entropy, **common)
+    if cfg["algo"] == "sac":
+        return SAC("MlpPolicy", env, **entropy, **common)
+    # TD3's policy is deterministic: it explores only through added Gaussian action noise
+    # (Fujimoto et al. 2018 use σ = 0.1 of the action range; SB3's default is none).
+    from stable_baselines3.common.noise import NormalActionNoise
+
+    n_act = env.action_space.shape[0]
+    sigma = float(cfg.get("action_noise_std", 0.1))
+    noise = NormalActionNoise(mean=np.zeros(n_act), sigma=sigma * np.ones(n_act))
+    return TD3("MlpPolicy", env, action_noise=noise, **common)
+
+
+def build_callback(cfg: dict, out: Path, total: int, start_steps: int,
+                   prior_wall_s: float = 0.0, normalizer=None):
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    class ProgressCSV(BaseCallback):
+        """Episode rewards and losses to CSV; checkpoints; a progress line with ETA."""
+
+        def __init__(self):
+            super().__init__()
+            self.rewards = deque(maxlen=100)
+            self.t0 = time.time()
+            self.last_log = 0
+            self.last_ckpt = start_steps
+            path = out / "progress.csv"
+            new = not path.exists()
+            self.file = path.open("a", newline="")
+            self.writer = csv.writer(self.file)
+            if new:
+                self.writer.writerow(["env_steps", "wall_s", "episodes", "ep_reward_mean100",
+                                      "ep_reward_last", "critic_loss", "actor_loss", "ent_coef"])
+            self.episodes = 0
+
+        def _on_step(self) -> bool:
+            for info in self.locals.get("infos", []):
+                ep = info.get("episode")
+                if ep:
+                    self.rewards.append(ep["r"])
+                    self.episodes += 1
+                    last = ep["r"]
+                    vals = self.model.logger.name_to_value
+                    self.writer.writerow([
+                        self.num_timesteps, round(time.time() - self.t0, 1), self.episodes,
+                        float(np.mean(self.rewards)), last, vals.get("train/critic_loss", ""),
+                        vals.get("train/actor_loss", ""), vals.get("train/ent_coef", "")])
+            steps = self.num_timesteps
+            if steps - self.last_log >= cfg["log_every"]:
+                self.last_log = steps
+                self.file.flush()
+                done = steps - start_steps
+                rate = done / max(1e-9, time.time() - self.t0)
+                eta = (total - steps) / max(rate, 1e-9)
+                mean = np.mean(self.rewards) if self.rewards else float("nan")
+                # The share of demonstrations the Q filter (bc_q_filter) kept last step.
+                kept = getattr(self.model.actor.optimizer, "kept_fraction", float("nan"))
+                sys.stderr.write(f"[{cfg['name']}] {steps}/{total} env steps "
+                                 f"({100 * steps / total:.1f}%) {rate:.0f} steps/s "
+                                 f"ETA {eta / 60:.1f} min  reward(100) {mean:.1f}"
+                                 + (f"  Q filter kept {100 * kept:.0f} %" if kept == kept
+                                    else "") + "\n")
+                sys.stderr.flush()
+            if cfg["checkpoint_every"] and steps - self.last_ckpt >= cfg["checkpoint_every"]:
+                self.last_ckpt = steps
+                self.model.save(out / "checkpoint.zip")
+                self.model.save_replay_buffer(out / "replay_buffer.pkl")
+                if normalizer is not None:
+                    normalizer.save(out / NORMALIZER_FILE)
+                # Wall time summed over resumes, so that meta.json reports the whole run.
+                wall_s = round(prior_wall_s + time.time() - self.t0, 1)
+                # No commit here: the run's commit lives in RUN_START_FILE only.
+                (out / "checkpoint.json").write_text(json.dumps({
+                    "env_steps": steps, "wall_time_s": wall_s}))
+                # A weights-only snapshot per checkpoint: the learning curve on the 729
+                # grid (wall time to beat the PID) is measured from these.
+                export(self.model, snapshot_file(out, steps),
+                                     {"name": cfg["name"], "env_steps": steps,
+                                      "wall_time_s": wall_s}, normalizer)
+            budget = cfg.get("max_wall_time_s")
+            if budget and prior_wall_s + time.time() - self.t0 >= budget:
+                sys.stderr.write(f"[{cfg['name']}] wall-time budget {budget:.0f} s reached at "
+                                 f"{steps} env steps: stopping\n")
+                return False
+            return True
+
+        def _on_training_end(self) -> None:
+            self.file.close()
+
+    return ProgressCSV()
+
+
+RUN_START_FILE = "run_start.json"  # the commit and seeding record a resume carries over
+
+
+def run_start_record(run_dir: Path) -> tuple[str, dict]:
+    """(commit the run started from, its seeding record and resumes) from RUN_START_FILE:
+    what meta.json holds besides the configuration, for ``train`` and
+    ``export_checkpoint`` alike."""
+    path = run_dir / RUN_START_FILE
+    if not path.exists():
+        raise ConfigError(f"{path}: missing (written when a run starts; is {run_dir} a "
+                          f"training run?)")
+    first = json.loads(path.read_text())
+    extra = dict(first["extra"])
+    if first.get("resumes"):
+        extra["resumes"] = first["resumes"]
+    return first["git_commit"], extra
+
+
+def train(cfg: dict, out: Path, resume: bool = False) -> Path:
+    from sb3_contrib import TQC
+    from stable_baselines3 import SAC, TD3
+
+    commit = git_commit()  # the code this run trains with, not the checkout at its end
+    out.mkdir(parents=True, exist_ok=True)
+    env_cfg = EnvConfig(**cfg["env"])
+    env = AUVVecEnv(cfg["n_envs"], env_cfg, seed=cfg["seed"])
+    env.seed(cfg["seed"])
+    normalizer = None
+    if cfg.get("normalize_observations"):
+        from stable_baselines3.common.vec_env import VecNormalize
+
+        saved = out / NORMALIZER_FILE
+        if resume and saved.exists():
+            env = normalizer = VecNormalize.load(str(saved), env)
+        else:
+            # Running mean/std of the observation only; the reward stays the paper's.
+            env = normalizer = VecNormalize(env, norm_obs=True, norm_reward=False,
+                                            clip_obs=10.0, gamma=cfg["gamma"])
+    try:
+        import tensorboard  # noqa: F401
+
+        tb = str(out / "tb")
+    except ImportError:
+        tb = None
+    start, prior_wall = 0, 0.0
+    ckpt = out / "checkpoint.zip"
+    if resume and ckpt.exists():
+        import torch
+
+        torch.set_num_threads(max(1, cfg["torch_threads"]))  # as make_model does
+        cls = {"tqc": TQC, "sac": SAC, "td3": TD3}[cfg["algo"]]
+        model = cls.load(ckpt, env=env, device="cpu")
+        model.load_replay_buffer(out / "replay_buffer.pkl")
+        ckpt_info = json.loads((out / "checkpoint.json").read_text())
+        start = int(ckpt_info["env_steps"])
+        prior_wall = float(ckpt_info.get("wall_time_s", 0.0))
+        sys.stderr.write(f"resuming {cfg['name']} from {start} env steps\n")
+    else:
+        model = make_model(cfg, env, tb)
+    extra = {}
+    if "init_from" in cfg:  # a resumed run already holds the networks it started from
+        extra = ({"init_from": cfg["init_from"]} if resume
+                 else init_from(model, cfg, normalizer))
+    t0 = time.time()
+    if "demonstrations" in cfg:
+        from learning import demonstrations
+
+        demo_cfg = demonstrations.DemoConfig(**cfg["demonstrations"])
+        pairs_file = out / "demonstrations.npz"
+        if resume:  # the replay buffer already holds them; the regulariser needs the pairs
+            pairs = demonstrations.load_pairs(pairs_file)
+        else:
+            def log(msg):
+                sys.stderr.write(f"[{cfg['name']}] {msg}\n")
+
+            demos, extra["demonstrations"] = demonstrations.seed_actor(
+                model, env_cfg, demo_cfg, cfg["seed"], log)
+            demonstrations.save(demos, pairs_file)
+            pairs = demos.pairs()
+            extra["demonstrations"]["wall_time_s"] = round(time.time() - t0, 1)
+        demonstrations.regularise_actor(model, pairs, demo_cfg, cfg["seed"])
+    run_start = out / RUN_START_FILE
+    if resume and run_start.exists():
+        # meta.json describes the whole run: the commit it started from and its seeding
+        # record, with each resume's own commit listed after.
+        commit, first_extra = run_start_record(out)
+        resumes = [*first_extra.pop("resumes", []),
+                   {"env_steps": start, "git_commit": git_commit()}]
+        run_start.write_text(json.dumps({"git_commit": commit, "extra": first_extra,
+                                         "resumes": resumes}))
+        extra = {**first_extra, **extra, "resumes": resumes}
+    else:
+        run_start.write_text(json.dumps({"git_commit": commit, "extra": extra}))
+    total = cfg["total_env_steps"]
+    model.learn(total_timesteps=total - start,
+                callback=build_callback(cfg, out, total, start,
+                                        prior_wall + time.time() - t0, normalizer),
+                reset_num_timesteps=not resume)
+    wall = prior_wall + time.time() - t0
+    model.save(out / "final_model.zip")
+    steps = int(model.num_timesteps)  # < total_env_steps when max_wall_time_s stopped it
+    meta = {
+        "name": cfg["name"], "algo": cfg["algo"], "config": cfg, "seed": cfg["seed"],
+        "env_steps": steps, "gradient_steps": int(model._n_updates),
+        "wall_time_s": round(wall, 1), "git_commit": commit, **extra,
+    }
+    if normalizer is not None:  # beside final_model.zip; NORMALIZER_FILE stays the checkpoint's
+        normalizer.save(out / f"final_{NORMALIZER_FILE}")
+    export(model, out / "policy.safetensors", meta, normalizer)
+    (out / "meta.json").write_text(json.dumps(meta, indent=2, sort_keys=True))
+    return out
+
+
+def _stopped_run_meta(cfg: dict, run_dir: Path, steps: int, gradient_steps: int,
+                      wall_s: float) -> dict:
+    """meta.json of a run as if training had stopped at ``steps``: the run's commit and
+    seeding record (RUN_START_FILE), its config with that step count."""
+    commit, extra = run_start_record(run_dir)
+    return {
+        "name": cfg["name"], "algo": cfg["algo"], "config": {**cfg, "total_env_steps": steps},
+        "seed": cfg["seed"], "env_steps": steps, "gradient_steps": gradient_steps,
+        "wall_time_s": round(wall_s, 1), "git_commit": commit, **extra,
+    }
+
+
+def _progress_until(run_dir: Path, steps: int) -> str:
+    """progress.csv of ``run_dir`` cut at ``steps`` (the header kept)."""
+    with (run_dir / "progress.csv").open() as f:
+        return "".join(line for i, line in enumerate(f)
+                       if i == 0 or int(line.split(",")[0]) <= steps)
+
+
+def export_checkpoint(cfg: dict, run_dir: Path) -> None:
+    """Export a run's latest checkpoint as if training had stopped there (meta.json +
+    policy.safetensors), e.g. when the wall-time budget ends before total_env_steps."""
+    from sb3_contrib import TQC
+    from stable_baselines3 import SAC, TD3
+
+    cls = {"tqc": TQC, "sac": SAC, "td3": TD3}[cfg["algo"]]
+    model = cls.load(run_dir / "checkpoint.zip", device="cpu")
+    normalizer = None
+    if cfg.get("normalize_observations"):
+        from stable_baselines3.common.vec_env import VecNormalize
+
+        normalizer = VecNormalize.load(str(run_dir / NORMALIZER_FILE),
+                                       AUVVecEnv(1, EnvConfig(**cfg["env"])))
+    ckpt_info = json.loads((run_dir / "checkpoint.json").read_text())
+    steps = int(ckpt_info["env_steps"])
+    (run_dir / "progress.csv").write_text(_progress_until(run_dir, steps))
+    # wall time summed over resumes, as meta.json's
+    meta = {**_stopped_run_meta(cfg, run_dir, steps, int(model._n_updates),
+                                float(ckpt_info["wall_time_s"])),
+            "stopped_at_checkpoint": True}
+    export(model, run_dir / "policy.safetensors", meta, normalizer)
+    (run_dir / "meta.json").write_text(json.dumps(meta, indent=2, sort_keys=True))
+
+
+def snapshot_gradient_steps(cfg: dict, steps: int) -> int:
+    """Gradient steps taken when the snapshot at ``steps`` was written. SB3 trains
+    ``gradient_steps`` times after each batched step once past ``learning_starts``, and
+    the checkpoint callback runs before that step's training."""
+    batched_steps = (steps - cfg["learning_starts"]) // cfg["n_envs"]
+    return max(0, batched_steps - 1) * cfg["gradient_steps"]
+
+
+def ship(run_dir: Path, models_dir: Path = MODELS_DIR, name: str | None = None,
+         snapshot: int | None = None, cfg: dict | None = None) -> Path:
+    """Copy a finished run's weights-only policy, metadata, config and curve into the
+    shipped policies (controller_node/models/);
+    ``name`` ships it as another policy (e.g. a fine-tuning stage as ``tqc-ea``), keeping
+    the run's own name in meta.json as ``run_name``. ``snapshot`` (env steps) ships the
+    run's snapshot from that checkpoint instead, as if training had stopped there; ``cfg``
+    (the run's configuration) is then required, as the run may not have finished."""
+    import shutil
+
+    if snapshot is None:
+        meta = json.loads((run_dir / "meta.json").read_text())
+        policy_src, progress = run_dir / "policy.safetensors", None
+    else:
+        if cfg is None:
+            raise ConfigError("ship(snapshot=...) needs the run's configuration")
+        policy_src = snapshot_file(run_dir, snapshot)
+        if not policy_src.is_file():
+            raise ConfigError(f"no snapshot at {snapshot} env steps (snapshots: "
+                              f"{list(run_snapshots(run_dir))})", source=str(run_dir))
+        snap = policy_export.MLPPolicy.load(policy_src).metadata
+        meta = {**_stopped_run_meta(cfg, run_dir, snapshot,
+                                    snapshot_gradient_steps(cfg, snapshot),
+                                    float(snap["wall_time_s"])),
+                "stopped_at_snapshot": True}
+        progress = _progress_until(run_dir, snapshot)
+    if name and name != meta["name"]:
+        meta = {**meta, "run_name": meta["name"], "name": name,
+                "config": {**meta["config"], "name": name}}
+    dest = models_dir / meta["name"].replace("-", "_")
+    dest.mkdir(parents=True, exist_ok=True)
+    if progress is None:
+        for f in ("policy.safetensors", "progress.csv"):
+            shutil.copy2(run_dir / f, dest / f)
+    else:
+        policy_export.restamp(policy_src, dest / "policy.safetensors", meta)
+        (dest / "progress.csv").write_text(progress)
+    (dest / "meta.json").write_text(json.dumps(meta, indent=2, sort_keys=True))
+    import yaml
+
+    (dest / "config.yaml").write_text(yaml.safe_dump(meta["config"], sort_keys=False))
+    return dest
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = OneLineArgumentParser(prog="learning.train", description=__doc__)
+    parser.add_argument("--config", required=True,
+                        help="a training YAML (learning/config/*.yaml, or an override file "
+                             "with base:)")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                        help="override a config value, e.g. --set seed=2 --set "
+                             "env.domain_randomization=true (repeatable)")
+    parser.add_argument("--resume", action="store_true")
+    parser.add_argument("--total-steps", type=int, default=None)
+    parser.add_argument("--out", default=None)
+    parser.add_argument("--ship", action="store_true",
+                        help="no training: ship the finished run into controller_node/models/")
+    parser.add_argument("--ship-checkpoint", action="store_true",
+                        help="no training: export and ship the run's latest checkpoint")
+    parser.add_argument("--ship-snapshot", type=int, default=None, metavar="ENV_STEPS",
+                        help="no training: ship the run's snapshot from that checkpoint")
+    parser.add_argument("--ship-as", default=None, metavar="NAME",
+                        help="ship under this policy name (e.g. tqc-hp) instead of the run's")
+    args = parser.parse_args(argv)
+
+    def body():
+        cfg = load_config(args.config, args.set)
+        if args.total_steps is not None:
+            if args.total_steps < 1:
+                raise ConfigError("--total-steps must be positive")
+            cfg["total_env_steps"] = args.total_steps
+        out = Path(args.out) if args.out else RUNS_DIR / cfg["name"]
+        if args.ship + args.ship_checkpoint + (args.ship_snapshot is not None) > 1:
+            raise ConfigError("--ship, --ship-checkpoint and --ship-snapshot: choose one")
+        if args.ship:
+            print(f"shipped to {ship(out, name=args.ship_as)}")
+            return 0
+        if args.ship_checkpoint:
+            export_checkpoint(cfg, out)
+            print(f"shipped checkpoint to {ship(out, name=args.ship_as)}")
+            return 0
+        if args.ship_snapshot is not None:
+            dest = ship(out, name=args.ship_as, snapshot=args.ship_snapshot, cfg=cfg)
+            print(f"shipped the snapshot at {args.ship_snapshot} env steps to {dest}")
+            return 0
+        train(cfg, out, args.resume)
+        print(f"trained {cfg['name']}: {out / 'policy.safetensors'}; ship it with "
+              f"`python -m learning.train --config {args.config} --ship`")
+
+    return run_main("learning.train", body)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
