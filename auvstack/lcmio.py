@@ -46,6 +46,22 @@ class Channels:
         raise AttributeError(f"no channel {name!r}; known: {', '.join(CHANNEL_NAMES)}")
 
 
+#: The receive buffer a node asks for on a udpm URL that does not name one: the kernel's
+#: default (212,992 B here) holds ~0.2 s of a full-speed lockstep run and overflows
+#: silently under a flood of large datagrams. Linux doubles the request and caps it at
+#: 2 x net.core.rmem_max; measured with `ss -uam`: 2 MiB asked -> 4 MiB held (docs/safety.md).
+RECV_BUF_SIZE = 2 * 1024 * 1024
+
+
+def with_receive_buffer(url: str) -> str:
+    """``url`` with ``recv_buf_size=RECV_BUF_SIZE`` added, for a udpm URL without one."""
+    parsed = urllib.parse.urlparse(url)
+    if parsed.scheme != "udpm" or "recv_buf_size" in urllib.parse.parse_qs(parsed.query):
+        return url
+    query = f"{parsed.query}&" if parsed.query else ""
+    return parsed._replace(query=f"{query}recv_buf_size={RECV_BUF_SIZE}").geturl()
+
+
 def resolve_url(url: str | None) -> str:
     """The URL a node uses: ``--lcm-url``, else ``$LCM_DEFAULT_URL``, else LCM's own default."""
     if url:
@@ -78,7 +94,7 @@ def open_lcm(url: str | None, prog: str):
             f"{prog}: warning: {resolved} has ttl > 0: LCM traffic leaves this machine\n"
         )
     try:
-        lc = lcm.LCM(resolved)
+        lc = lcm.LCM(with_receive_buffer(resolved))
         # A publish is the first place a missing multicast route shows up.
         lc.publish("LCM_SELF_TEST", b"")
     except (OSError, RuntimeError) as err:

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from auvstack import VEHICLES_DIR
+from auvstack import CONTROL_PERIOD_S, VEHICLES_DIR
 from auvstack.config import Checker, load_yaml
 from auvstack.errors import ConfigError
 
@@ -251,3 +251,16 @@ def load_vehicle(vehicle: str | Path = "mola") -> Vehicle:
     if np.linalg.matrix_rank(v.T) < 6:
         c.fail("thrusters.units", "the thrusters cannot produce a wrench in all 6 DOF (rank < 6)")
     return v
+
+
+# --- the sensor schedule: which sensors a step publishes ------------------------------
+
+def period_steps(rate_hz: float) -> int:
+    """How many control steps apart a sensor of ``rate_hz`` is sampled (>= 1): rates are
+    sampled on the 50 ms control grid, rates above 20 Hz published at 20 Hz."""
+    return max(1, int(round(1.0 / (rate_hz * CONTROL_PERIOD_S))))
+
+
+def due(step: int, rate_hz: float) -> bool:
+    """Whether a sensor of ``rate_hz`` publishes at control step ``step``."""
+    return step % period_steps(rate_hz) == 0

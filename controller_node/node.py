@@ -1,7 +1,11 @@
 """controller_node's LCM shell: sensors (or SIM_STATE) -> navigation -> controller -> PWM.
 
 Clocks: ``wall`` runs its own 20 Hz timer and stamps epoch time; ``sim`` runs one
-control step per SIM_TICK and stamps the PWM with that tick's timestamp.
+control step per SIM_TICK and stamps the PWM with that tick's timestamp. In ``sim``
+the node answers tick k only once it holds the navigation input stamped t_k (SIM_STATE,
+or the sensors due at step k); until then it waits, and sim_node re-publishes the step.
+So a lost datagram delays a lockstep run but never changes it: the trajectory is the
+in-process one, bit for bit. A repeated tick gets the same PWM again.
 
 States (``CONTROLLER_STATUS.state``, :class:`NodeState`): ``OK``; ``NO_DATA``,
 ``STALE_<INPUT>`` or ``BAD_<INPUT>`` while navigation is unusable; ``CONTROLLER_NONFINITE``;
@@ -27,6 +31,7 @@ import senlcm
 
 from auvstack import CONTROL_PERIOD_S, DEFAULT_GOAL_POSITION, lcmio, messages
 from auvstack.t200 import PWM_MAX, PWM_MIN, PWM_STOP
+from auvstack.vehicle import due
 from auvstack.workspace import Workspace, level_refusal
 from controller_node import task
 from controller_node.navigation import DeadReckoning
@@ -82,7 +87,9 @@ class ControllerNode:
         # Navigation inputs: the newest good sample of each, with its timestamp (µs).
         self.truth = None  # (p, q, nu)
         self.stamps: dict[str, int] = {}
+        self.arrived: dict[str, int] = {}  # newest stamp per input, good or rejected
         self.bad: dict[str, str] = {}
+        self.pending_tick: int | None = None  # sim clock: a tick waiting for its inputs
         self.dr = DeadReckoning(vehicle.sensors.dvl["position"], vehicle.g,
                                 np.asarray(initial_fix, dtype=float)[None])
         self.dvl_fresh = False
@@ -107,43 +114,50 @@ class ControllerNode:
     def _receipt(self, msg) -> int:
         return msg.header.timestamp if self.clock == "sim" else lcmio.now_us()
 
-    def _guard(self, name: str, fn):
+    def _guard(self, name: str, msg, fn):
+        """Take one navigation input: ``fn()`` validates and uses it. A sim-clock copy of
+        an input already taken (sim_node re-publishing a step) is dropped, so that dead
+        reckoning never integrates a sample twice."""
+        receipt = self._receipt(msg)
+        if self.clock == "sim" and self.arrived.get(name) == receipt:
+            return None
+        self.arrived[name] = receipt
         try:
             fn()
         except messages.BadMessage as err:
             self.bad[name] = str(err)
-            return str(err)
-        self.bad.pop(name, None)
-        return None
+            reason = str(err)
+        else:
+            self.bad.pop(name, None)
+            self.stamps[name] = receipt
+            reason = None
+        self._answer_pending_tick()
+        return reason
 
     def _on_truth(self, msg):
         def take():
             self.truth = messages.odometry_from_msg(msg)
-            self.stamps["truth"] = self._receipt(msg)
             self.sample_arrival = time.monotonic()
-        return self._guard("truth", take)
+        return self._guard("truth", msg, take)
 
     def _on_imu(self, msg):
         def take():
             q, w = messages.imu_from_msg(msg)
             self.dr.on_imu(q, w, np.asarray(msg.xyz_ddot, dtype=float))
-            self.stamps["imu"] = self._receipt(msg)
             self.sample_arrival = time.monotonic()
-        return self._guard("imu", take)
+        return self._guard("imu", msg, take)
 
     def _on_dvl(self, msg):
         def take():
             v, _alt = messages.dvl_from_msg(msg)
             self.dr.on_dvl(v)
             self.dvl_fresh = v is not None
-            self.stamps["dvl"] = self._receipt(msg)
-        return self._guard("dvl", take)
+        return self._guard("dvl", msg, take)
 
     def _on_depth(self, msg):
         def take():
             self.dr.on_depth(messages.depth_from_msg(msg))
-            self.stamps["depth"] = self._receipt(msg)
-        return self._guard("depth", take)
+        return self._guard("depth", msg, take)
 
     def _on_goal(self, msg):
         try:
@@ -167,6 +181,8 @@ class ControllerNode:
         self.dr.fix(p[None], nu[None], q[None])
         self.truth = None
         self.stamps.clear()
+        self.arrived.clear()
+        self.pending_tick = None
         # A tick of the old run may still be on its way: wait for step 0 of the new one.
         self.awaiting_first_tick = True
         self.last_tick_stamp = None
@@ -177,14 +193,41 @@ class ControllerNode:
             return None
         self.awaiting_first_tick = False
         stamp = msg.header.timestamp
+        if msg.step == 0 and self.last_tick_stamp:
+            # Step 0 after a later step: a new run whose SIM_RESET we lost. Start it as
+            # the reset would (the pose came with the reset; with ground truth it is not
+            # needed, the step's SIM_STATE carries it).
+            self.controller.reset(1)
+            self.last_tick_stamp = None
+            self.last_pwm_bytes = None
         if stamp == self.last_tick_stamp and self.last_pwm_bytes is not None:
             # sim_node re-publishes a tick when our PWM was lost: answer with the same
             # command again; stepping the controller twice would change its state.
             self.lc.publish(self.ch.THRUSTER_PWM, self.last_pwm_bytes)
             return None
+        self.pending_tick = stamp
+        self._answer_pending_tick()
+        return None
+
+    def _inputs_of(self, stamp_us: int) -> bool:
+        """Sim clock: whether every navigation input of the step at ``stamp_us`` arrived
+        (good or rejected: a rejected one is answered with the failsafe, not waited for)."""
+        if self.nav_mode == "ground-truth":
+            return self.arrived.get("truth") == stamp_us
+        sensors = self.vehicle.sensors
+        step = stamp_us // int(CONTROL_PERIOD_S * 1e6)
+        rates = {"imu": sensors.imu["rate_hz"], "dvl": sensors.dvl["rate_hz"],
+                 "depth": sensors.depth["rate_hz"]}
+        return all(self.arrived.get(name) == stamp_us for name, rate in rates.items()
+                   if due(step, rate))
+
+    def _answer_pending_tick(self) -> None:
+        stamp = self.pending_tick
+        if stamp is None or self.clock != "sim" or not self._inputs_of(stamp):
+            return
+        self.pending_tick = None
         self.last_tick_stamp = stamp
         self.control_step(stamp, time.perf_counter())
-        return None
 
     # --- the control step ---------------------------------------------------------------
     def _navigation(self, now_us: int):

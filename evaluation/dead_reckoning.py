@@ -12,7 +12,7 @@ import numpy as np
 
 from auvstack import CONTROL_PERIOD_S
 from auvstack.rotations import euler_to_quat
-from auvstack.vehicle import Vehicle
+from auvstack.vehicle import Vehicle, due
 from controller_node import task
 from controller_node.navigation import DeadReckoning
 from evaluation.rollout import Trajectories
@@ -40,15 +40,15 @@ def rollout_dead_reckoning(controller, starts, vehicle: Vehicle, steps: int = 80
     pos[0], quat[0] = state.position, state.quaternion
     for k in range(steps):
         fresh = np.zeros(n, dtype=bool)
-        if sensors.due(k, cfg.imu["rate_hz"]):
+        if due(k, cfg.imu["rate_hz"]):
             nu_dot = core.derivative(state, pwm, params)[:, 7:13]
             imu = sensors.imu(state.quaternion, state.nu, nu_dot, vehicle, rng, noise)
             nav.on_imu(imu.orientation, imu.ang_rate, imu.specific_force)
-        if sensors.due(k, cfg.dvl["rate_hz"]):
+        if due(k, cfg.dvl["rate_hz"]):
             d = sensors.dvl(state.position, state.quaternion, state.nu, vehicle, rng, noise)
             nav.on_dvl(d.btv[:, :3], d.lock)
             fresh = d.lock
-        if sensors.due(k, cfg.depth["rate_hz"]):
+        if due(k, cfg.depth["rate_hz"]):
             nav.on_depth(sensors.depth(state.position, vehicle, rng, noise).depth)
         nav.predict(int(round(k * CONTROL_PERIOD_S * 1e6)), fresh)
         nav_log[k] = nav.position

@@ -3,7 +3,7 @@
 sim_node (lockstep, noise off), controller_node (sim clock, ground truth),
 power_monitor and lcm-logger run as processes on a private LCM URL; this client
 publishes SIM_RESET for each start and reads SIM_STATE and POWER back. Metrics come
-from the same module as the in-process evaluation and must equal it to 1e-6.
+from the same module as the in-process evaluation and must equal it to 1e-9.
 
     python -m evaluation.lcm_eval [--controllers pid,tqc-hp,tqc-ea] [--all] [--episodes 27]
 """
@@ -32,6 +32,8 @@ from evaluation.lcm_bus import Bus, run_lockstep_episode
 from evaluation.rollout import evaluate, fig3_index, paper_grid, rollout
 
 ROOT = Path(__file__).resolve().parent.parent
+#: LCM and in-process runs are the same computation; floating-point noise only
+TOLERANCE = 1e-9
 FIELDS = ("rmse_x", "rmse_y", "rmse_z", "rmse_theta", "settling_time_s", "mean_power_w")
 
 
@@ -130,7 +132,7 @@ def main(argv=None) -> int:
                     if np.isnan(a) and np.isnan(b):
                         continue
                     worst = max(worst, abs(a - b))
-                    if abs(a - b) > 1e-6 and os.environ.get("EVAL_LCM_DEBUG"):
+                    if abs(a - b) > TOLERANCE and os.environ.get("EVAL_LCM_DEBUG"):
                         print(f"  episode {idx[i]} {f}: LCM {a:.9g} in-process {b:.9g}")
             worst_all = max(worst_all, worst)
             sps = len(starts) * 800 / res["wall_s"]
@@ -138,9 +140,9 @@ def main(argv=None) -> int:
                             "steps_per_second": round(sps, 1), "log": res["log"]}
             print(f"{name}: {len(starts)} episodes over LCM, {sps:.0f} lockstep steps/s, "
                   f"max |LCM - in-process| over {', '.join(FIELDS)} = {worst:.3g} "
-                  f"({'equal to 1e-6' if worst <= 1e-6 else 'DIFFERENT'}); log {res['log']}")
+                  f"({'equal to 1e-9' if worst <= TOLERANCE else 'DIFFERENT'}); log {res['log']}")
         (out / "eval_lcm.json").write_text(json.dumps(report, indent=2))
-        return 0 if worst_all <= 1e-6 else 1
+        return 0 if worst_all <= TOLERANCE else 1
 
     return run_main("evaluation.lcm_eval", body)
 

@@ -4,7 +4,9 @@ Wall clock: integrates in real time at 20 Hz with the newest valid PWM; the watc
 drops every thruster to 1500 µs when no valid PWM arrived for ``--watchdog`` seconds.
 Lockstep: for step k publishes the sensors due at t_k, SIM_STATE, SIM_TICK; waits for
 the THRUSTER_PWM stamped t_k; applies it; integrates to t_k + 50 ms. A lost message
-cannot deadlock the loop: the tick is re-published every ``--tick-timeout`` seconds.
+cannot deadlock the loop, nor change the run: every ``--tick-timeout`` seconds without
+the PWM, sim_node re-publishes everything of step k (the same bytes: sensors, SIM_STATE,
+SIM_TICK), and controller_node answers tick k only with the inputs stamped t_k.
 """
 
 from __future__ import annotations
@@ -39,6 +41,9 @@ class SimNode:
         self.latest_pwm_stamp: int | None = None
         self.latest_pwm_wall = -np.inf
         self.pending_reset = None
+        self.step_messages: list[tuple[str, bytes]] = []  # lockstep: what step k published
+        self.recording_step = False
+        self.republished_steps = 0
         self.running = True
         subs = lcmio.SafeSubscriber(lc, self.rejects)
         subs.subscribe(self.ch.THRUSTER_PWM, auvlcm.thruster_pwm_t, self._on_pwm)
@@ -68,7 +73,17 @@ class SimNode:
     # --- publishing ----------------------------------------------------------------------
     def _publish(self, channel: str, msg, stamp_us: int, frame: str = "") -> None:
         self.stamper.stamp(msg, channel, stamp_us, frame)
-        self.lc.publish(channel, msg.encode())
+        data = msg.encode()
+        self.lc.publish(channel, data)
+        if self.recording_step:
+            self.step_messages.append((channel, data))
+
+    def republish_step(self) -> None:
+        """Lockstep: publish step k's messages again, byte for byte (a lost one must
+        neither deadlock the loop nor make the controller answer from older data)."""
+        for channel, data in self.step_messages:
+            self.lc.publish(channel, data)
+        self.republished_steps += 1
 
     def publish_observations(self, stamp_us: int) -> None:
         """Sensors due at this step, then the ground truth SIM_STATE."""
@@ -117,8 +132,10 @@ class SimNode:
         while self.running and (max_steps is None or steps < max_steps):
             self._take_reset()
             t_k = self.sim.time_us
+            self.step_messages, self.recording_step = [], True
             self.publish_observations(t_k)
             self.publish_tick(t_k)
+            self.recording_step = False
             last_tick = time.monotonic()
             reset = False
             while self.running:
@@ -129,7 +146,7 @@ class SimNode:
                     break
                 remaining = self.tick_timeout_s - (time.monotonic() - last_tick)
                 if remaining <= 0:
-                    self.publish_tick(t_k)  # a lost tick or PWM must not deadlock the loop
+                    self.republish_step()  # a lost message must not deadlock the loop
                     last_tick = time.monotonic()
                     continue
                 lcmio.handle_soon(self.lc, LOCKSTEP_SPIN_S, max(1, remaining * 1000))

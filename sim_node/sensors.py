@@ -12,21 +12,11 @@ from typing import NamedTuple
 
 import numpy as np
 
-from auvstack import CONTROL_PERIOD_S
 from auvstack.rotations import cross, euler_to_quat, quat_multiply, quat_to_rotmat
 from auvstack.vehicle import Vehicle
 
 DVL_SENTINEL = -32.768  # senlcm.dvl_t.BTV_SENTINAL
 BEAM_AZIMUTHS = np.deg2rad([45.0, 135.0, 225.0, 315.0])  # Janus, 4 beams
-
-
-def period_steps(rate_hz: float) -> int:
-    """How many control steps apart a sensor of ``rate_hz`` is sampled (>= 1)."""
-    return max(1, int(round(1.0 / (rate_hz * CONTROL_PERIOD_S))))
-
-
-def due(step: int, rate_hz: float) -> bool:
-    return step % period_steps(rate_hz) == 0
 
 
 class DvlReading(NamedTuple):

@@ -11,7 +11,7 @@ import numpy as np
 
 from auvstack import CONTROL_PERIOD_S
 from auvstack.t200 import PWM_STOP
-from auvstack.vehicle import Vehicle
+from auvstack.vehicle import Vehicle, due
 from sim_node import core, sensors
 
 
@@ -57,12 +57,12 @@ class Simulator:
         s, v, k = self.state, self.vehicle, self.step_index
         cfg = v.sensors
         dvl = imu = depth = None
-        if sensors.due(k, cfg.dvl["rate_hz"]):
+        if due(k, cfg.dvl["rate_hz"]):
             dvl = sensors.dvl(s.position, s.quaternion, s.nu, v, self.rng, self.noise)
-        if sensors.due(k, cfg.imu["rate_hz"]):
+        if due(k, cfg.imu["rate_hz"]):
             nu_dot = core.derivative(s, self.applied_pwm, self.params)[:, 7:13]
             imu = sensors.imu(s.quaternion, s.nu, nu_dot, v, self.rng, self.noise)
-        if sensors.due(k, cfg.depth["rate_hz"]):
+        if due(k, cfg.depth["rate_hz"]):
             depth = sensors.depth(s.position, v, self.rng, self.noise)
         return Readings(dvl, imu, depth)
 

@@ -22,7 +22,9 @@ from conftest import (
 
 from auvstack import messages
 from auvstack.recorder import priority_of, stop_recorder
-from evaluation.rollout import FIG3_START
+from auvstack.vehicle import load_vehicle
+from controller_node.controllers import PIDController
+from evaluation.rollout import FIG3_START, rollout
 
 
 def decodable(bus, channel, lcm_type):
@@ -99,7 +101,7 @@ def test_sensors_lost_controller_stops_then_resumes(procs, lcm_url):
 def garbage(rng: random.Random, valid: list[bytes]) -> bytes:
     kind = rng.randrange(5)
     if kind == 0:
-        return bytes(rng.getrandbits(8) for _ in range(rng.randrange(1, 300)))
+        return rng.randbytes(rng.randrange(1, 300))
     if kind == 1:
         v = rng.choice(valid)
         return v[:rng.randrange(1, len(v))]
@@ -108,7 +110,7 @@ def garbage(rng: random.Random, valid: list[bytes]) -> bytes:
         v[rng.randrange(8)] ^= 0xFF  # wrong fingerprint
         return bytes(v)
     if kind == 3:
-        return bytes(rng.getrandbits(8) for _ in range(60_000))
+        return rng.randbytes(60_000)
     return rng.choice(valid)  # a valid message of another type: the wrong channel
 
 
@@ -129,10 +131,11 @@ def test_garbage_on_every_channel_changes_nothing(procs, lcm_url):
     bus.publish("MOLA.SIM_RESET", sim_reset_msg(FIG3_START))
     bus.clear()
     sent = 0
+    t_flood = time.monotonic()
     to_controller = 0
     controller_channels = {"MOLA.SIM_STATE", "MOLA.SIM_TICK", "MOLA.GOAL", "MOLA.SIM_RESET"}
     while sent < 10_000:
-        for _ in range(20):
+        for _ in range(50):
             ch = rng.choice(channels)
             to_controller += ch in controller_channels
             # A valid type on the wrong channel: never the channel's own type.
@@ -140,6 +143,7 @@ def test_garbage_on_every_channel_changes_nothing(procs, lcm_url):
             blaster.publish(ch, data)
             sent += 1
         bus.spin(0.005)  # paced: UDP itself must not drop what we want counted
+    rate = sent / (time.monotonic() - t_flood)
     end_us = steps * 50_000
     bus.wait_for(lambda: any(t.header.timestamp >= end_us for t in decodable(
         bus, "MOLA.SIM_TICK", auvlcm.sim_tick_t)[-3:]), 60, "the mission to finish")
@@ -152,10 +156,11 @@ def test_garbage_on_every_channel_changes_nothing(procs, lcm_url):
             "trajectory changed"
     status = decodable(bus, "MOLA.CONTROLLER_STATUS", auvlcm.controller_status_t)
     rejected = status[-1].rejected_messages
-    print(f"\ngarbage: {sent} malformed messages on {len(channels)} channels; controller "
+    print(f"\ngarbage: {sent} malformed messages ({rate:.0f}/s) on {len(channels)} channels; "
+          f"controller "
           f"counted {rejected} rejected of the {to_controller} sent to its channels; "
           f"trajectory identical to the clean run")
-    assert rejected >= 0.9 * to_controller
+    assert rejected >= 0.9 * to_controller and rate >= 1000
     for p in procs.procs:
         assert p.poll() is None, f"{p.args} died"
 
@@ -186,8 +191,9 @@ def test_bad_values_are_rejected_and_nothing_non_finite_is_published(procs, lcm_
     assert st[-1].rejected_messages >= 2 and np.isfinite(st[-1].position_error_m)
 
 
-def test_lossy_relay_never_deadlocks_and_the_mission_settles(procs, lcm_url):
-    """20 % of THRUSTER_PWM, SIM_TICK and sensor messages dropped between sim and controller."""
+def test_lossy_relay_changes_nothing_and_never_deadlocks(procs, lcm_url):
+    """20 % of the datagrams on every channel dropped between sim and controller: the
+    lockstep run is the in-process run, bit for bit."""
     url_b = lcm_url.replace("239.255.", "239.254.")
     procs.python("-m", "sim_node", "--lockstep", "--noise", "off", "--lcm-url", lcm_url,
                  "--tick-timeout", "0.02")
@@ -198,23 +204,25 @@ def test_lossy_relay_never_deadlocks_and_the_mission_settles(procs, lcm_url):
     bus.wait_for(lambda: bus.received.get("MOLA.THRUSTER_PWM"), 30, "relayed PWM")
     t0 = time.monotonic()
     states = run_lockstep_episode(bus, FIG3_START, 800, timeout=240)
-    p = states[-1].pose.position
-    err = float(np.linalg.norm([p.x, p.y, p.z - 4.0]))
-    print(f"\nlossy relay (20 % dropped each way): 800 steps in {time.monotonic() - t0:.1f} s, "
-          f"final position error {err:.3f} m (lossless: same trajectory, see "
-          f"test_lcm_integration)")
-    assert err < 0.3
+    wall = time.monotonic() - t0
+    lossy = np.array([[s.pose.position.x, s.pose.position.y, s.pose.position.z,
+                       s.pose.orientation.x, s.pose.orientation.y, s.pose.orientation.z,
+                       s.pose.orientation.w] for s in states])
+    v = load_vehicle("mola")
+    traj = rollout(PIDController(v), np.array([FIG3_START]), v, steps=800)
+    in_process = np.concatenate([traj.position[:, 0], traj.quaternion[:, 0]], axis=1)
+    print(f"\nlossy relay (20 % dropped on every channel, each way): 800 steps in {wall:.1f} s;"
+          f" max |LCM - in-process| = {np.abs(lossy - in_process).max():.2g}")
+    np.testing.assert_array_equal(lossy, in_process)
 
 
 RELAY = """
 import random, sys, lcm
 a, b = lcm.LCM(sys.argv[1]), lcm.LCM(sys.argv[2])
 rng = random.Random(1)
-LOSSY = {"MOLA.THRUSTER_PWM", "MOLA.SIM_TICK", "MOLA.IMU", "MOLA.DVL", "MOLA.DEPTH",
-         "MOLA.SIM_STATE"}
 def fwd(dst):
     def on(ch, data):
-        if ch in LOSSY and rng.random() < 0.2:
+        if rng.random() < 0.2:
             return
         dst.publish(ch, data)
     return on

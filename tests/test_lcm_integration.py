@@ -95,7 +95,29 @@ def test_eval_lcm_equals_in_process_on_a_small_subset(tmp_path):
     import json
 
     rep = json.loads((tmp_path / "eval_lcm.json").read_text())
-    assert rep["pid"]["max_abs_difference"] <= 1e-6
+    assert rep["pid"]["max_abs_difference"] <= 1e-9
+
+
+BURN = "while True: pass"
+
+
+def test_eval_lcm_stays_exact_while_other_work_keeps_both_cores_busy(procs, tmp_path):
+    """Descheduled processes drop datagrams (full receive buffers): lockstep waits, and
+    the run stays the in-process one."""
+    import json
+    import os
+
+    from evaluation import lcm_eval
+
+    for _ in range(os.cpu_count() or 2):
+        procs.python("-c", BURN)
+    rc = lcm_eval.main(["--controllers", "pid,tqc-hp", "--episodes", "2", "--out", str(tmp_path)])
+    rep = json.loads((tmp_path / "eval_lcm.json").read_text())
+    print(f"\nbusy cores: max |LCM - in-process| pid {rep['pid']['max_abs_difference']:.2g}, "
+          f"tqc-hp {rep['tqc-hp']['max_abs_difference']:.2g}; "
+          f"{rep['pid']['steps_per_second']:.0f} lockstep steps/s")
+    assert rc == 0
+    assert max(r["max_abs_difference"] for r in rep.values()) <= 1e-9
 
 
 def test_wall_clock_controller_locks_its_timer_to_the_samples(procs, lcm_url):
