@@ -25,7 +25,7 @@ RUN =
 endif
 
 .PHONY: all venv run-sim run-mission eval-goals ship-results ship-gains ship-policy test test-fast lcmtypes spy replay bench bench-sim bench-power lint fit-power \
-        bench-controller tune-pid train-hp train-ea fig2 eval eval-lcm faults clean help
+        bench-controller bench-auth tune-pid train-hp train-ea fig2 eval eval-lcm faults clean help
 
 help:
 	@echo "targets: run-sim run-mission MISSION=... test lcmtypes spy replay LOG=... bench lint"
@@ -66,7 +66,7 @@ replay: $(STAMP)
 	@test -n "$(LOG)" || (echo "make replay: give LOG=path/to/logfile" >&2; exit 2)
 	$(RUN) $(PY) -m auvstack.replay "$(LOG)" $(ARGS)
 
-bench: bench-sim bench-power bench-controller
+bench: bench-sim bench-power bench-controller bench-auth
 
 bench-sim: $(STAMP)
 	$(RUN) $(PY) bench/bench_sim.py
@@ -76,6 +76,9 @@ BENCH_POLICIES ?= tqc-hp tqc-ea
 
 bench-controller: $(STAMP)
 	$(RUN) $(PY) bench/bench_controller.py pid $(BENCH_POLICIES)
+
+bench-auth: $(STAMP)
+	$(PY) bench/bench_auth.py
 
 bench-power: $(STAMP)
 	$(RUN) $(PY) bench/bench_power.py

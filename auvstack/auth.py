@@ -130,3 +130,32 @@ class Verifier:
         for name in plain.__slots__:
             setattr(plain, name, getattr(signed, name))
         return plain
+
+
+def subscribe_command(subscriber, channel: str, plain_type, handler,
+                      verifier: Verifier | None) -> None:
+    """Subscribe ``handler(plain message)`` to a command channel: without a verifier, the
+    plain type; with one, only the signed twin whose MAC, counter and time verify (any
+    other message is rejected and counted by the :class:`~auvstack.lcmio.SafeSubscriber`)."""
+    if verifier is None:
+        subscriber.subscribe(channel, plain_type, handler)
+        return
+
+    def checked(signed):
+        try:
+            plain = verifier.verify(channel, signed)
+        except AuthError as err:
+            return f"unauthenticated: {err}"
+        return handler(plain)
+
+    subscriber.subscribe(channel, SIGNED_TYPES[plain_type], checked)
+
+
+def encode_command(channel: str, msg, signer: Signer | None) -> bytes:
+    """``msg`` encoded as sent: signed when there is a signer, else plain."""
+    return signer.sign(channel, msg) if signer is not None else msg.encode()
+
+
+def readable(plain_type) -> tuple:
+    """Both the plain type and its signed twin: for readers without a key (power_monitor)."""
+    return (plain_type, SIGNED_TYPES[plain_type])

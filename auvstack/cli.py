@@ -32,6 +32,15 @@ def add_lcm_arguments(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def add_auth_argument(parser: argparse.ArgumentParser) -> None:
+    """``--auth-key FILE``: sign and verify the command channels (auvstack.auth)."""
+    parser.add_argument(
+        "--auth-key", default=None, metavar="FILE",
+        help="HMAC key file (mode 600): sign and verify GOAL, SIM_RESET and THRUSTER_PWM "
+             "(default: $MOLA_AUTH_KEY; neither: authentication off)",
+    )
+
+
 def parse_numbers(text: str, count: int, flag: str, meaning: str):
     """``count`` finite comma-separated numbers from a command-line value, as a numpy
     array; anything else is a one-line ConfigError naming the flag and what it wants."""

@@ -37,8 +37,8 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from auvstack import RUNS_DIR
-from auvstack.cli import OneLineArgumentParser, add_lcm_arguments, run_main
+from auvstack import RUNS_DIR, auth
+from auvstack.cli import OneLineArgumentParser, add_auth_argument, add_lcm_arguments, run_main
 from auvstack.config import Checker, load_yaml
 from auvstack.errors import ConfigError
 from auvstack.lcmio import resolve_url, url_ttl
@@ -281,11 +281,16 @@ def main(argv=None) -> int:
                    help=f"where --log writes (default {RUNS_DIR / 'logs'})")
     p.add_argument("--log-file", default=None, help="exact log path (implies --log)")
     p.add_argument("--grace", type=float, default=3.0, help="seconds between SIGINT and SIGKILL")
+    add_auth_argument(p)
     args = p.parse_args(argv)
 
     def body():
         launch = load_launch_file(args.launch_file)
         arguments = launch.with_arguments(args.assignments)
+        if args.auth_key:
+            auth.load_key(args.auth_key)  # a bad key file stops the launch before it starts
+            # every child's --auth-key defaults to this (auvstack.auth.key_from_args)
+            os.environ[auth.KEY_ENV] = str(Path(args.auth_key).absolute())
         url = resolve_url(args.lcm_url)
         if url_ttl(url) > 0:
             sys.stderr.write(f"{PROG}: warning: {url} has ttl > 0: LCM traffic leaves this "

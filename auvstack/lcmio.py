@@ -187,6 +187,17 @@ def subscribe(lc, channel: str, handler):
     return sub
 
 
+def decode_any(types: tuple, data: bytes):
+    """``data`` decoded as the first of ``types`` whose fingerprint it carries; the last
+    type's decode error when none fits."""
+    for t in types[:-1]:
+        try:
+            return t.decode(data)
+        except Exception:  # noqa: S112 - wrong fingerprint: try the next type
+            continue
+    return types[-1].decode(data)
+
+
 @dataclass
 class SafeSubscriber:
     """Subscribe handlers that never raise: decode or validation failures are counted.
@@ -199,11 +210,16 @@ class SafeSubscriber:
     subscriptions: list = field(default_factory=list)
 
     def subscribe(self, channel: str, lcm_type: Any, handler: Callable[[Any], str | None]):
+        """``lcm_type`` is an LCM type, or a tuple of types tried in turn (a reader of
+        both a command and its signed twin)."""
+        types = lcm_type if isinstance(lcm_type, tuple) else (lcm_type,)
+
         def on_message(chan: str, data: bytes) -> None:
             try:
-                msg = lcm_type.decode(data)
+                msg = decode_any(types, data)
             except Exception as err:  # any byte string: wrong fingerprint, truncated, ...
-                self.rejects.reject(chan, f"cannot decode as {lcm_type.__name__}: {err}")
+                names = " or ".join(t.__name__ for t in types)
+                self.rejects.reject(chan, f"cannot decode as {names}: {err}")
                 return
             try:
                 reason = handler(msg)

@@ -16,8 +16,14 @@ import auvlcm
 import navlcm
 import numpy as np
 
-from auvstack import DEFAULT_GOAL_POSITION, lcmio, messages, metrics
-from auvstack.cli import OneLineArgumentParser, add_lcm_arguments, parse_numbers, run_main
+from auvstack import DEFAULT_GOAL_POSITION, auth, lcmio, messages, metrics
+from auvstack.cli import (
+    OneLineArgumentParser,
+    add_auth_argument,
+    add_lcm_arguments,
+    parse_numbers,
+    run_main,
+)
 from auvstack.rotations import attitude_error, euler_to_quat
 
 PROG = "mission"
@@ -29,7 +35,8 @@ def main(argv=None) -> int:
     add_lcm_arguments(p)
     p.add_argument("--start", default=FIG3_START, help="x,y,z,roll,pitch,yaw (m, rad)")
     p.add_argument("--duration", type=float, default=40.0, help="mission length, s")
-    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--seed", type=int, default=1, help="the sensors' noise seed (SIM_RESET)")
+    add_auth_argument(p)
     args = p.parse_args(argv)
 
     def body():
@@ -75,7 +82,9 @@ def main(argv=None) -> int:
         messages.fill_pose(reset.pose, start[:3], euler_to_quat(*start[3:]))
         reset.seed = args.seed
         reset.header.timestamp = lcmio.now_us()
-        lc.publish(ch.SIM_RESET, reset.encode())
+        key = auth.key_from_args(args.auth_key)
+        lc.publish(ch.SIM_RESET, auth.encode_command(ch.SIM_RESET, reset,
+                                                     auth.Signer(key) if key else None))
         t0[0] = time.monotonic()
         next_print = 1.0
         while time.monotonic() - t0[0] < args.duration:

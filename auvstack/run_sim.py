@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import sys
 
-from auvstack.cli import OneLineArgumentParser, run_main
+from auvstack.cli import OneLineArgumentParser, add_auth_argument, run_main
 from auvstack.launcher import ROOT
 from auvstack.launcher import main as launch_main
 
@@ -22,6 +22,7 @@ def main(argv=None) -> int:
     p.add_argument("--vehicle", default="mola", help="mola, bluerov2_heavy or PATH.yaml")
     p.add_argument("--lcm-url", default=None, help="LCM URL (default: LCM's own)")
     p.add_argument("--prefix", default="MOLA", help="channel prefix (default MOLA)")
+    add_auth_argument(p)
     args = p.parse_args(argv)
 
     def body():
@@ -30,6 +31,8 @@ def main(argv=None) -> int:
                        f"vehicle:={args.vehicle}", "--log", "--prefix", args.prefix]
         if args.lcm_url:
             launch_args += ["--lcm-url", args.lcm_url]
+        if args.auth_key:
+            launch_args += ["--auth-key", args.auth_key]
         return launch_main(launch_args)
 
     return run_main("run-sim", body)

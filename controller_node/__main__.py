@@ -5,7 +5,13 @@ from __future__ import annotations
 import signal
 import sys
 
-from auvstack.cli import OneLineArgumentParser, add_lcm_arguments, parse_numbers, run_main
+from auvstack.cli import (
+    OneLineArgumentParser,
+    add_auth_argument,
+    add_lcm_arguments,
+    parse_numbers,
+    run_main,
+)
 from auvstack.errors import ConfigError
 
 PROG = "controller_node"
@@ -28,11 +34,12 @@ def main(argv=None) -> int:
                         "(default 200)")
     p.add_argument("--max-depth", type=float, default=100.0,
                    help="refuse a GOAL deeper than this, m (default 100)")
+    add_auth_argument(p)
     args = p.parse_args(argv)
 
     def body():
 
-        from auvstack import lcmio
+        from auvstack import auth, lcmio
         from auvstack.vehicle import load_vehicle
         from auvstack.workspace import Workspace
         from controller_node.controllers import load_controller
@@ -47,9 +54,10 @@ def main(argv=None) -> int:
         fix = parse_numbers(args.initial_fix, 3, "--initial-fix", "x,y,z")
         vehicle = load_vehicle(args.vehicle)
         controller = load_controller(args.controller, vehicle)
+        key = auth.key_from_args(args.auth_key)
         lc = lcmio.open_lcm(args.lcm_url, PROG)
         node = ControllerNode(controller, vehicle, lc, args.prefix, args.clock, args.nav,
-                              args.stale_timeout, fix, args.controller, workspace)
+                              args.stale_timeout, fix, args.controller, workspace, key)
 
         def stop(signum, frame):
             node.running = False

@@ -29,7 +29,7 @@ import navlcm
 import numpy as np
 import senlcm
 
-from auvstack import CONTROL_PERIOD_S, DEFAULT_GOAL_POSITION, lcmio, messages
+from auvstack import CONTROL_PERIOD_S, DEFAULT_GOAL_POSITION, auth, lcmio, messages
 from auvstack.t200 import PWM_MAX, PWM_MIN, PWM_STOP
 from auvstack.vehicle import due
 from auvstack.workspace import Workspace, level_refusal
@@ -64,7 +64,8 @@ WALL_PHASE_GAIN = 0.3
 class ControllerNode:
     def __init__(self, controller, vehicle, lc, prefix: str, clock: str = "wall",
                  nav: str = "ground-truth", stale_s: float = 0.5, initial_fix=(0, 0, 0),
-                 controller_name: str = "pid", workspace: Workspace | None = None):
+                 controller_name: str = "pid", workspace: Workspace | None = None,
+                 auth_key: bytes | None = None):
         self.controller = controller
         self.controller_name = controller_name
         self.vehicle = vehicle
@@ -96,7 +97,10 @@ class ControllerNode:
         self.sample_arrival: float | None = None  # monotonic time of the newest nav sample
         self.awaiting_first_tick = False
         self.last_tick_stamp: int | None = None
-        self.last_pwm_bytes: bytes | None = None
+        self.last_pwm_msg = None  # the newest THRUSTER_PWM, for a repeated tick
+        # With a key: GOAL and SIM_RESET must be signed, and our PWM is (auvstack.auth).
+        self.signer = auth.Signer(auth_key) if auth_key else None
+        verifier = auth.Verifier(auth_key) if auth_key else None
         controller.reset(1)
         subs = lcmio.SafeSubscriber(lc, self.rejects)
         if nav == "ground-truth":
@@ -105,8 +109,9 @@ class ControllerNode:
             subs.subscribe(self.ch.IMU, senlcm.imu_t, self._on_imu)
             subs.subscribe(self.ch.DVL, senlcm.dvl_t, self._on_dvl)
             subs.subscribe(self.ch.DEPTH, senlcm.depth_t, self._on_depth)
-        subs.subscribe(self.ch.GOAL, auvlcm.goal_t, self._on_goal)
-        subs.subscribe(self.ch.SIM_RESET, auvlcm.sim_reset_t, self._on_reset)
+        auth.subscribe_command(subs, self.ch.GOAL, auvlcm.goal_t, self._on_goal, verifier)
+        auth.subscribe_command(subs, self.ch.SIM_RESET, auvlcm.sim_reset_t, self._on_reset,
+                               verifier)
         if clock == "sim":
             subs.subscribe(self.ch.SIM_TICK, auvlcm.sim_tick_t, self._on_tick)
 
@@ -199,11 +204,13 @@ class ControllerNode:
             # needed, the step's SIM_STATE carries it).
             self.controller.reset(1)
             self.last_tick_stamp = None
-            self.last_pwm_bytes = None
-        if stamp == self.last_tick_stamp and self.last_pwm_bytes is not None:
+            self.last_pwm_msg = None
+        if stamp == self.last_tick_stamp and self.last_pwm_msg is not None:
             # sim_node re-publishes a tick when our PWM was lost: answer with the same
-            # command again; stepping the controller twice would change its state.
-            self.lc.publish(self.ch.THRUSTER_PWM, self.last_pwm_bytes)
+            # command again (signed anew: a signed copy would be refused as a replay);
+            # stepping the controller twice would change its state.
+            self.lc.publish(self.ch.THRUSTER_PWM, auth.encode_command(
+                self.ch.THRUSTER_PWM, self.last_pwm_msg, self.signer))
             return None
         self.pending_tick = stamp
         self._answer_pending_tick()
@@ -273,7 +280,8 @@ class ControllerNode:
                 self.controller.reset(1)
         pwm = np.clip(np.round(pwm), PWM_MIN, PWM_MAX)
         self.state = text
-        self.last_pwm_bytes = self._publish(self.ch.THRUSTER_PWM, messages.pwm_msg(pwm), stamp_us)
+        self.last_pwm_msg = self._publish(self.ch.THRUSTER_PWM, messages.pwm_msg(pwm), stamp_us,
+                                          signer=self.signer)
         self.latency_us = int((time.perf_counter() - t_start) * 1e6)
         # NAV and the status's errors come after the PWM: they are outputs for people and
         # loggers, so they stay off the sensors-in -> PWM-out path that the vehicle waits on.
@@ -292,11 +300,11 @@ class ControllerNode:
         st.attitude_error_rad = messages.finite_or_zero(self.last_error[1])
         self._publish(self.ch.CONTROLLER_STATUS, st, stamp_us)
 
-    def _publish(self, channel, msg, stamp_us, frame="") -> bytes:
+    def _publish(self, channel, msg, stamp_us, frame="", signer=None):
+        """Stamp, encode (and sign, for a command with a signer), publish; returns msg."""
         self.stamper.stamp(msg, channel, stamp_us, frame)
-        data = msg.encode()
-        self.lc.publish(channel, data)
-        return data
+        self.lc.publish(channel, auth.encode_command(channel, msg, signer))
+        return msg
 
     def run(self) -> None:
         if self.clock == "sim":

@@ -17,7 +17,7 @@ import time
 from pathlib import Path
 
 from auvstack import RUNS_DIR
-from auvstack.cli import OneLineArgumentParser, add_lcm_arguments, run_main
+from auvstack.cli import OneLineArgumentParser, add_auth_argument, add_lcm_arguments, run_main
 
 PROG = "mission_runner"
 
@@ -35,10 +35,11 @@ def main(argv=None) -> int:
     p.add_argument("--nav-timeout", type=float, default=5.0,
                    help="end the mission when no NAV arrives for this many seconds (default 5)")
     p.add_argument("--no-plot", action="store_true", help="skip path.png")
+    add_auth_argument(p)
     args = p.parse_args(argv)
 
     def body():
-        from auvstack import lcmio
+        from auvstack import auth, lcmio
         from mission_runner.mission_file import load_mission
         from mission_runner.runner import MissionRunner, write_logs
 
@@ -47,11 +48,13 @@ def main(argv=None) -> int:
             from auvstack.errors import ConfigError
 
             raise ConfigError("--nav-timeout must be > 0")
+        key = auth.key_from_args(args.auth_key)
         lc = lcmio.open_lcm(args.lcm_url, PROG)
         print(f"mission {mission.name}: {len(mission.waypoints)} waypoints, clock "
               f"{args.clock}", flush=True)
         runner = MissionRunner(lc, args.prefix, mission, args.clock, args.nav_timeout,
-                               say=lambda line: print(line, flush=True))
+                               say=lambda line: print(line, flush=True),
+                               signer=auth.Signer(key) if key else None)
         result = runner.run()
         label = Path(args.label).stem  # a policy path names its run by the file's stem
         tag = "-".join(x for x in (mission.name, label, time.strftime("%Y%m%d-%H%M%S")) if x)

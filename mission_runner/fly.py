@@ -15,7 +15,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from auvstack.cli import OneLineArgumentParser, run_main
+from auvstack.cli import OneLineArgumentParser, add_auth_argument, run_main
 
 PROG = "run-mission"
 
@@ -31,6 +31,7 @@ def main(argv=None) -> int:
     p.add_argument("--noise", choices=["on", "off"], default="on", help="sensor noise")
     p.add_argument("--lcm-url", default=None, help="LCM URL (default: LCM's own)")
     p.add_argument("--prefix", default="MOLA", help="channel prefix (default MOLA)")
+    add_auth_argument(p)
     args = p.parse_args(argv)
 
     def body():
@@ -46,6 +47,8 @@ def main(argv=None) -> int:
                        "--log", "--prefix", args.prefix]
         if args.lcm_url:
             launch_args += ["--lcm-url", args.lcm_url]
+        if args.auth_key:
+            launch_args += ["--auth-key", args.auth_key]
         return launch_main(launch_args)
 
     return run_main(PROG, body)

@@ -20,7 +20,7 @@ import auvlcm
 import navlcm
 import numpy as np
 
-from auvstack import lcmio, messages
+from auvstack import auth, lcmio, messages
 from auvstack.rotations import attitude_error
 from mission_runner.mission_file import Mission, Waypoint
 
@@ -120,13 +120,14 @@ class MissionRunner:
     """The LCM shell around :class:`LegTracker`: GOAL out; NAV, POWER, status in."""
 
     def __init__(self, lc, prefix: str, mission: Mission, clock: str = "wall",
-                 nav_timeout_s: float = 5.0, say=print):
+                 nav_timeout_s: float = 5.0, say=print, signer: auth.Signer | None = None):
         self.lc = lc
         self.ch = lcmio.Channels(prefix)
         self.mission = mission
         self.clock = clock
         self.nav_timeout_s = nav_timeout_s
         self.say = say
+        self.signer = signer
         self.nav: tuple[float, np.ndarray, np.ndarray] | None = None
         self.energy_j = 0.0
         self.state = ""
@@ -175,7 +176,7 @@ class MissionRunner:
         goal = auvlcm.goal_t()
         messages.fill_pose(goal.pose, wp.position, wp.quaternion)
         goal.header.timestamp = int(t * 1e6)
-        self.lc.publish(self.ch.GOAL, goal.encode())
+        self.lc.publish(self.ch.GOAL, auth.encode_command(self.ch.GOAL, goal, self.signer))
 
     def _reset(self) -> None:
         m = self.mission
@@ -187,7 +188,8 @@ class MissionRunner:
             self.awaiting_step_0 = True
         else:
             self.accept_nav_after_wall = time.monotonic() + WALL_RESET_SETTLE_S
-        self.lc.publish(self.ch.SIM_RESET, reset.encode())
+        self.lc.publish(self.ch.SIM_RESET,
+                        auth.encode_command(self.ch.SIM_RESET, reset, self.signer))
 
     def _next_nav(self) -> bool:
         """Wait for the next NAV sample; False when none came within nav_timeout_s."""

@@ -12,7 +12,7 @@ from __future__ import annotations
 import auvlcm
 import numpy as np
 
-from auvstack import lcmio, messages
+from auvstack import auth, lcmio, messages
 from power_monitor.model import EnergyIntegrator, PowerModel
 
 PROG = "power_monitor"
@@ -89,8 +89,9 @@ def run_live(lc, monitor: PowerMonitor, prefix: str, should_run) -> None:
     def on_reset(msg):
         monitor.on_reset()
 
-    subs.subscribe(ch.THRUSTER_PWM, auvlcm.thruster_pwm_t, on_pwm)
-    subs.subscribe(ch.SIM_RESET, auvlcm.sim_reset_t, on_reset)
+    # With or without authentication on the bus: the power monitor reads both types.
+    subs.subscribe(ch.THRUSTER_PWM, auth.readable(auvlcm.thruster_pwm_t), on_pwm)
+    subs.subscribe(ch.SIM_RESET, auth.readable(auvlcm.sim_reset_t), on_reset)
     while should_run():
         lcmio.handle(lc, 100)
 
@@ -109,7 +110,7 @@ def process_log(path: str, monitor: PowerMonitor, prefix: str) -> dict:
     for event in log:
         if event.channel == ch.THRUSTER_PWM:
             try:
-                msg = auvlcm.thruster_pwm_t.decode(event.data)
+                msg = lcmio.decode_any(auth.readable(auvlcm.thruster_pwm_t), event.data)
             except Exception as err:
                 monitor.rejects.reject(event.channel, f"cannot decode: {err}")
                 continue
@@ -118,7 +119,7 @@ def process_log(path: str, monitor: PowerMonitor, prefix: str) -> dict:
                 monitor.rejects.reject(event.channel, out)
         elif event.channel == ch.SIM_RESET:
             try:
-                auvlcm.sim_reset_t.decode(event.data)
+                lcmio.decode_any(auth.readable(auvlcm.sim_reset_t), event.data)
             except Exception as err:
                 monitor.rejects.reject(event.channel, f"cannot decode: {err}")
                 continue

@@ -5,7 +5,13 @@ from __future__ import annotations
 import signal
 import sys
 
-from auvstack.cli import OneLineArgumentParser, add_lcm_arguments, parse_numbers, run_main
+from auvstack.cli import (
+    OneLineArgumentParser,
+    add_auth_argument,
+    add_lcm_arguments,
+    parse_numbers,
+    run_main,
+)
 from auvstack.errors import ConfigError
 
 PROG = "sim_node"
@@ -38,6 +44,7 @@ def build_parser():
     p.add_argument("--initial-pose", default="0,0,4,0,0,0",
                    help="x,y,z,roll,pitch,yaw before the first SIM_RESET (default the goal)")
     p.add_argument("--max-steps", type=int, default=None, help="stop after this many steps")
+    add_auth_argument(p)
     return p
 
 
@@ -49,7 +56,7 @@ def main(argv=None) -> int:
 
     def body():
 
-        from auvstack import lcmio
+        from auvstack import auth, lcmio
         from auvstack.vehicle import load_vehicle
         from sim_node.node import SimNode
         from sim_node.simulator import Simulator
@@ -59,10 +66,12 @@ def main(argv=None) -> int:
         current = parse_numbers(args.current, 3, "--current", "N,E,D (m/s)")
         vehicle = load_vehicle(args.vehicle)
         pose = parse_pose(args.initial_pose)
+        key = auth.key_from_args(args.auth_key)
         lc = lcmio.open_lcm(args.lcm_url, PROG)
         sim = Simulator(vehicle, noise=args.noise == "on", seed=args.seed,
                         substeps=args.substeps, current_ned=current)
-        node = SimNode(sim, lc, args.prefix, args.watchdog, args.tick_timeout, pose)
+        node = SimNode(sim, lc, args.prefix, args.watchdog, args.tick_timeout, pose,
+                       auth.Verifier(key) if key else None)
 
         def stop(signum, frame):
             node.running = False
@@ -76,6 +85,9 @@ def main(argv=None) -> int:
             node.run_lockstep(args.max_steps)
         else:
             node.run_wall(args.max_steps)
+        by_channel = ", ".join(f"{c} {n}" for c, n in sorted(node.rejects.by_channel.items()))
+        sys.stderr.write(f"{PROG}: stopped; {node.rejects.count} messages rejected in all"
+                         f"{f' ({by_channel})' if by_channel else ''}\n")
         return 0
 
     return run_main(PROG, body)

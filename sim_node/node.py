@@ -16,7 +16,7 @@ import time
 import auvlcm
 import numpy as np
 
-from auvstack import CONTROL_PERIOD_S, lcmio, messages
+from auvstack import CONTROL_PERIOD_S, auth, lcmio, messages
 from auvstack.t200 import PWM_STOP
 from sim_node.simulator import Simulator
 
@@ -27,7 +27,8 @@ LOCKSTEP_SPIN_S = 0.002
 
 class SimNode:
     def __init__(self, sim: Simulator, lc, prefix: str, watchdog_s: float = 0.5,
-                 tick_timeout_s: float = 0.1, initial_pose=None):
+                 tick_timeout_s: float = 0.1, initial_pose=None,
+                 verifier: auth.Verifier | None = None):
         self.sim = sim
         self.lc = lc
         self.ch = lcmio.Channels(prefix)
@@ -46,8 +47,10 @@ class SimNode:
         self.republished_steps = 0
         self.running = True
         subs = lcmio.SafeSubscriber(lc, self.rejects)
-        subs.subscribe(self.ch.THRUSTER_PWM, auvlcm.thruster_pwm_t, self._on_pwm)
-        subs.subscribe(self.ch.SIM_RESET, auvlcm.sim_reset_t, self._on_reset)
+        auth.subscribe_command(subs, self.ch.THRUSTER_PWM, auvlcm.thruster_pwm_t, self._on_pwm,
+                               verifier)
+        auth.subscribe_command(subs, self.ch.SIM_RESET, auvlcm.sim_reset_t, self._on_reset,
+                               verifier)
         if initial_pose is not None:
             sim.reset(*initial_pose)
 

@@ -10,3 +10,7 @@ from .goal_t import goal_t as goal_t
 from .sim_tick_t import sim_tick_t as sim_tick_t
 from .sim_reset_t import sim_reset_t as sim_reset_t
 from .controller_status_t import controller_status_t as controller_status_t
+from .auth_t import auth_t as auth_t
+from .signed_goal_t import signed_goal_t as signed_goal_t
+from .signed_sim_reset_t import signed_sim_reset_t as signed_sim_reset_t
+from .signed_thruster_pwm_t import signed_thruster_pwm_t as signed_thruster_pwm_t
