@@ -24,7 +24,7 @@ else
 RUN =
 endif
 
-.PHONY: all venv run-sim run-mission eval-goals ship-results ship-gains ship-policy test test-fast lcmtypes spy replay bench bench-sim bench-power lint fit-power \
+.PHONY: all venv run-sim run-mission eval-goals ship-results ship-gains ship-policy sweep test test-fast lcmtypes spy replay bench bench-sim bench-power lint fit-power \
         bench-controller bench-auth tune-pid train-hp train-ea fig2 eval eval-lcm faults clean help
 
 help:
@@ -38,7 +38,7 @@ $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
 	$(PY) -m pip install -q "$(TORCH_SPEC)"
-	$(PY) -m pip install -q -e ".[train,test,figures]"
+	$(PY) -m pip install -q -e ".[train,sweep,view,test,figures]"
 	touch $(STAMP)
 
 run-sim: $(STAMP)
@@ -101,6 +101,11 @@ train-hp: $(STAMP)
 
 train-ea: $(STAMP)
 	$(PY) -m learning.train --config learning/config/train_tqc_ea.yaml $(ARGS)
+
+# SWEEP=FILE: every trial of a sweep file on Ray (local, or RAY_ADDRESS=... for a cluster)
+sweep: $(STAMP)
+	@test -n "$(SWEEP)" || (echo "make sweep: give SWEEP=sweeps/FILE.yaml" >&2; exit 2)
+	$(PY) -m learning.sweep "$(SWEEP)" $(ARGS)
 
 # POLICY=hp|ea: copy the finished runs/tqc-<POLICY> into controller_node/models/
 ship-policy: $(STAMP)

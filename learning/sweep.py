@@ -1,0 +1,307 @@
+"""``make sweep SWEEP=FILE``: training-and-evaluation sweeps on Ray.
+
+    python -m learning.sweep sweeps/smoke.yaml [--cpus-per-trial 1] [--out runs/sweeps]
+
+A sweep file::
+
+    name: smoke                                  # default: the file's stem
+    base: learning/config/train_tqc_hp.yaml      # the training config every trial starts from
+    seeds: [1, 2, 3]
+    set: {total_env_steps: 3000}                 # overrides for every trial (optional)
+    grid: {env.domain_randomization: [false, true]}   # one trial group per combination
+    protocols: [grid, goals]                     # evaluations after training (default [grid])
+    cpus_per_trial: 1                            # default 1; --cpus-per-trial overrides
+
+A trial is one training run (``learning.train``) followed by the evaluation of its
+policy on each protocol: ``grid`` is the paper's 729 grid (Table II), ``goals`` the goal
+protocol's 1458 pairs. Trials run as Ray tasks: on a local Ray started by the command,
+or, with ``RAY_ADDRESS`` set, on that cluster, unchanged. Each trial's run folder lands
+in ``runs/sweeps/NAME/TRIAL/``, with ``result.json`` once it finished: a sweep started
+again skips those, so a killed sweep resumes where it stopped. The table
+``runs/sweeps/NAME/table.md`` (and ``table.csv``) gives per trial group and protocol the
+mean, the standard deviation and a 95 % bootstrap interval over seeds of every Table II
+metric. A bad key or value exits 2 with one line.
+"""
+
+from __future__ import annotations
+
+import csv
+import itertools
+import json
+import os
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from auvstack import RUNS_DIR
+from auvstack.cli import OneLineArgumentParser, run_main
+from auvstack.config import Checker, load_yaml
+from auvstack.errors import ConfigError
+from learning import REPO_ROOT
+
+PROTOCOLS = ("grid", "goals")
+METRICS = ("rmse_x", "rmse_y", "rmse_z", "rmse_theta", "settling_time_s", "mean_power_w",
+           "settled_fraction")
+BOOTSTRAP_SAMPLES = 10_000
+BOOTSTRAP_SEED = 0
+
+
+@dataclass(frozen=True)
+class Trial:
+    name: str  # folder name: the group, then the seed
+    group: str  # the grid combination, "base" without a grid
+    seed: int
+    overrides: tuple[str, ...]  # --set KEY=VALUE of learning.train
+
+
+@dataclass(frozen=True)
+class Sweep:
+    name: str
+    path: str
+    base: Path
+    trials: tuple[Trial, ...]
+    protocols: tuple[str, ...]
+    cpus_per_trial: float
+
+
+def _yaml_value(value) -> str:
+    return json.dumps(value)  # JSON is YAML: true, 3e-4, [400, 300], "tqc-ea"
+
+
+def load_sweep(path: str | Path) -> Sweep:
+    """Read and check a sweep file, and every trial's config with it (so that a typo
+    fails before Ray starts, naming the file and the key)."""
+    from learning.train import load_config
+
+    raw = load_yaml(path)
+    c = Checker(str(path))
+    c.keys(raw, "", {"base", "seeds"}, {"name", "set", "grid", "protocols", "cpus_per_trial"})
+    base = c.repo_file(raw["base"], "base", REPO_ROOT, "a training config")
+    seeds = raw["seeds"]
+    if not isinstance(seeds, list) or not seeds:
+        c.fail("seeds", "expected a non-empty list of integer seeds")
+    seeds = [c.integer(s, f"seeds[{i}]") for i, s in enumerate(seeds)]
+    if len(set(seeds)) != len(seeds):
+        c.fail("seeds", "a seed appears twice")
+    fixed = raw.get("set") or {}
+    if not isinstance(fixed, dict):
+        c.fail("set", "expected a mapping KEY: value")
+    grid = raw.get("grid") or {}
+    if not isinstance(grid, dict) or not all(isinstance(v, list) and v for v in grid.values()):
+        c.fail("grid", "expected a mapping KEY: [value, value, ...]")
+    protocols = raw.get("protocols", ["grid"])
+    if not isinstance(protocols, list) or not protocols or any(p not in PROTOCOLS
+                                                                for p in protocols):
+        c.fail("protocols", f"expected a list of {', '.join(PROTOCOLS)}, got {protocols!r}")
+    cpus = c.number(raw.get("cpus_per_trial", 1), "cpus_per_trial", positive=True)
+    name = c.string(raw.get("name", Path(path).stem), "name")
+    common = [f"{k}={_yaml_value(v)}" for k, v in fixed.items()]
+    keys = list(grid)
+    trials = []
+    for combo in itertools.product(*(grid[k] for k in keys)):
+        group = ",".join(f"{k}={_yaml_value(v)}" for k, v in zip(keys, combo, strict=True))
+        group = group or "base"
+        for seed in seeds:
+            overrides = (*common, *(f"{k}={_yaml_value(v)}" for k, v in zip(keys, combo,
+                                                                             strict=True)),
+                         f"seed={seed}", f"name={name}-{_slug(group)}-seed{seed}")
+            try:
+                load_config(str(base), list(overrides))
+            except ConfigError as err:
+                raise ConfigError(f"trial {group}, seed {seed}: {err}", source=str(path)) from None
+            trials.append(Trial(f"{_slug(group)}-seed{seed}", group, seed, overrides))
+    return Sweep(name, str(path), base, tuple(trials), tuple(protocols), cpus)
+
+
+def _slug(text: str) -> str:
+    return "".join(ch if ch.isalnum() or ch in "._-" else "_" for ch in text).strip("_")
+
+
+# --- one trial (runs in a Ray worker) -------------------------------------------------
+
+def run_trial(base: str, overrides: tuple[str, ...], out: str, protocols: tuple[str, ...],
+              threads: int) -> dict:
+    """Train, evaluate, write ``result.json``; returns the result."""
+    import torch
+
+    from learning.train import load_config, train
+
+    torch.set_num_threads(max(1, threads))
+    cfg = load_config(base, list(overrides))
+    cfg["torch_threads"] = max(1, threads)
+    out_dir = Path(out)
+    t0 = time.perf_counter()
+    run = train(cfg, out_dir, resume=(out_dir / "checkpoint.json").exists())
+    policy = run / "policy.safetensors"
+    result = {"trial": out_dir.name, "seed": cfg["seed"], "overrides": list(overrides),
+              "train_wall_s": round(time.perf_counter() - t0, 1), "protocols": {}}
+    for protocol in protocols:
+        result["protocols"][protocol] = evaluate_policy(policy, protocol)
+    result["wall_s"] = round(time.perf_counter() - t0, 1)
+    (out_dir / "result.json").write_text(json.dumps(result, indent=2))
+    return result
+
+
+def evaluate_policy(policy_path: Path, protocol: str) -> dict:
+    """Table II means of one policy on one protocol (``settled_fraction`` of episodes)."""
+    from auvstack.vehicle import load_vehicle
+    from controller_node.controllers import PolicyController
+    from controller_node.policy_export import MLPPolicy
+    from evaluation.rollout import evaluate, paper_grid, rollout
+    from power_monitor.model import PowerModel
+
+    vehicle = load_vehicle("mola")
+    power = PowerModel(vehicle.supply_voltage)
+    controller = PolicyController(MLPPolicy.load(policy_path))
+    if protocol == "grid":
+        m = evaluate(rollout(controller, paper_grid(), vehicle), power)
+    else:
+        from evaluation.goals import fly, goal_frame_metrics, goal_pairs
+
+        pairs = goal_pairs()
+        m = goal_frame_metrics(fly(controller, pairs, vehicle), pairs, power)
+    s = m.summary()
+    out = {k: s[k][0] for k in METRICS if k in s}
+    out["settled_fraction"] = s["settled"] / s["episodes"]
+    return out
+
+
+# --- aggregation ----------------------------------------------------------------------
+
+def bootstrap_interval(values: np.ndarray, level: float = 0.95) -> tuple[float, float]:
+    """Percentile bootstrap interval of the mean over seeds (fixed generator)."""
+    values = np.asarray(values, dtype=float)
+    if len(values) < 2:
+        return float(values.mean()), float(values.mean())
+    rng = np.random.default_rng(BOOTSTRAP_SEED)
+    means = rng.choice(values, size=(BOOTSTRAP_SAMPLES, len(values))).mean(axis=1)
+    lo, hi = np.percentile(means, [100 * (1 - level) / 2, 100 * (1 + level) / 2])
+    return float(lo), float(hi)
+
+
+def aggregate(sweep: Sweep, results: dict[str, dict]) -> list[dict]:
+    """One row per (group, protocol, metric): seeds, mean, std, 95 % interval."""
+    rows = []
+    groups = list(dict.fromkeys(t.group for t in sweep.trials))
+    for group in groups:
+        trials = [t for t in sweep.trials if t.group == group and t.name in results]
+        for protocol in sweep.protocols:
+            for metric in METRICS:
+                v = np.array([results[t.name]["protocols"][protocol][metric] for t in trials])
+                if not len(v):
+                    continue
+                lo, hi = bootstrap_interval(v)
+                rows.append({"group": group, "protocol": protocol, "metric": metric,
+                             "seeds": len(v), "mean": float(v.mean()),
+                             "std": float(v.std(ddof=1)) if len(v) > 1 else 0.0,
+                             "ci95_low": lo, "ci95_high": hi})
+    return rows
+
+
+def write_tables(sweep: Sweep, rows: list[dict], out: Path) -> Path:
+    with (out / "table.csv").open("w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]) if rows else ["group"])
+        w.writeheader()
+        w.writerows(rows)
+    lines = [f"# Sweep {sweep.name}", "",
+             f"`python -m learning.sweep {sweep.path}`: base `{sweep.base.relative_to(REPO_ROOT)}`,"
+             f" {len(sweep.trials)} trials. Per trial group: mean ± std over seeds "
+             f"[95 % bootstrap interval of the mean].", ""]
+    for protocol in sweep.protocols:
+        lines += [f"## Protocol: {protocol}", "",
+                  "| group | seeds | " + " | ".join(METRICS) + " |",
+                  "|---|---|" + "---|" * len(METRICS)]
+        for group in dict.fromkeys(r["group"] for r in rows):
+            cells = {r["metric"]: r for r in rows if r["group"] == group
+                     and r["protocol"] == protocol}
+            if not cells:
+                continue
+            seeds = next(iter(cells.values()))["seeds"]
+            lines.append(f"| {group} | {seeds} | " + " | ".join(
+                f"{c['mean']:.3f} ± {c['std']:.3f} [{c['ci95_low']:.3f}, {c['ci95_high']:.3f}]"
+                if (c := cells.get(m)) else "–" for m in METRICS) + " |")
+        lines.append("")
+    path = out / "table.md"
+    path.write_text("\n".join(lines))
+    return path
+
+
+# --- the driver -----------------------------------------------------------------------
+
+def run_sweep(sweep: Sweep, out: Path, cpus_per_trial: float | None = None,
+              say=print) -> dict[str, dict]:
+    import ray
+
+    cpus = cpus_per_trial or sweep.cpus_per_trial
+    out.mkdir(parents=True, exist_ok=True)
+    results: dict[str, dict] = {}
+    todo = []
+    for t in sweep.trials:
+        done = out / t.name / "result.json"
+        if done.is_file():
+            results[t.name] = json.loads(done.read_text())
+            say(f"[sweep {sweep.name}] {t.name}: done before, skipped")
+        else:
+            todo.append(t)
+    if todo:
+        address = os.environ.get("RAY_ADDRESS")
+        # The workers import this repository's packages: ship it to a cluster's nodes.
+        runtime_env = {"working_dir": str(REPO_ROOT), "excludes": [".venv", "runs", ".git",
+                                                                     "results/ablation"]}
+        ray.init(address=address or None, runtime_env=runtime_env if address else None,
+                 include_dashboard=False, log_to_driver=False, ignore_reinit_error=True,
+                 **({} if address else {"num_cpus": os.cpu_count() or 1}))
+        task = ray.remote(num_cpus=cpus)(run_trial)
+        pending = {task.remote(str(sweep.base), t.overrides, str(out / t.name), sweep.protocols,
+                               int(max(1, cpus))): t for t in todo}
+        say(f"[sweep {sweep.name}] {len(todo)} trials on Ray "
+            f"({address or 'local'}; {cpus:g} CPU each), {len(results)} done before")
+        t0 = time.monotonic()
+        while pending:
+            ready, _ = ray.wait(list(pending), num_returns=1, timeout=30)
+            for ref in ready:
+                t = pending.pop(ref)
+                result = ray.get(ref)
+                results[t.name] = result
+                g = result["protocols"][sweep.protocols[0]]
+                say(f"[sweep {sweep.name}] {len(results)}/{len(sweep.trials)} done, "
+                    f"{len(pending)} running, {time.monotonic() - t0:.0f} s: {t.name}: "
+                    f"z {g['rmse_z']:.3f} m, θ {g['rmse_theta']:.3f} rad, t_s "
+                    f"{g['settling_time_s']:.2f} s, {g['mean_power_w']:.0f} W, settled "
+                    f"{100 * g['settled_fraction']:.1f} %")
+            if not ready:
+                say(f"[sweep {sweep.name}] {len(results)}/{len(sweep.trials)} done, "
+                    f"{len(pending)} running, {time.monotonic() - t0:.0f} s")
+        ray.shutdown()
+    return results
+
+
+def main(argv=None) -> int:
+    p = OneLineArgumentParser(prog="learning.sweep", description=__doc__.split("\n\n")[0])
+    p.add_argument("sweep", help="a sweep YAML, e.g. sweeps/smoke.yaml")
+    p.add_argument("--cpus-per-trial", type=float, default=None,
+                   help="CPUs per trial (default: the file's cpus_per_trial, else 1)")
+    p.add_argument("--out", default=str(RUNS_DIR / "sweeps"),
+                   help=f"where sweeps write (default {RUNS_DIR / 'sweeps'})")
+    args = p.parse_args(argv)
+
+    def body():
+        if args.cpus_per_trial is not None and args.cpus_per_trial <= 0:
+            raise ConfigError("--cpus-per-trial must be > 0")
+        sweep = load_sweep(args.sweep)
+        out = Path(args.out) / sweep.name
+        results = run_sweep(sweep, out, args.cpus_per_trial,
+                            say=lambda line: print(line, flush=True))
+        table = write_tables(sweep, aggregate(sweep, results), out)
+        print(table.read_text())
+        print(f"[sweep {sweep.name}] table: {table} and {table.with_suffix('.csv')}")
+        return 0
+
+    return run_main("learning.sweep", body)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,108 @@
+"""Sweeps on Ray: the smoke sweep end to end, bad files, and resuming a killed sweep."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import time
+
+import numpy as np
+import pytest
+from conftest import PYTHON, ROOT, run_cli
+
+from learning.sweep import aggregate, bootstrap_interval, load_sweep
+
+pytestmark = pytest.mark.training
+
+
+def test_the_smoke_sweep_runs_two_trials_on_a_local_ray_and_writes_its_table(tmp_path):
+    r = run_cli("-m", "learning.sweep", "sweeps/smoke.yaml", "--out", str(tmp_path), timeout=180)
+    assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
+    out = tmp_path / "smoke"
+    for seed in (1, 2):
+        result = json.loads((out / f"base-seed{seed}" / "result.json").read_text())
+        assert result["seed"] == seed and 0 <= result["protocols"]["grid"]["settled_fraction"] <= 1
+        assert (out / f"base-seed{seed}" / "policy.safetensors").is_file()
+    table = (out / "table.md").read_text()
+    assert "| base | 2 |" in table and "[" in table
+    csv = (out / "table.csv").read_text().splitlines()
+    assert csv[0].startswith("group,protocol,metric,seeds,mean,std,ci95_low,ci95_high")
+    assert "2/2 done" in r.stdout
+
+
+def write(tmp_path, text):
+    p = tmp_path / "sweep.yaml"
+    p.write_text(text)
+    return p
+
+
+@pytest.mark.parametrize("text,needle", [
+    ("base: learning/config/train_tqc_hp.yaml\nseeds: [1]\ncolour: red\n", "colour"),
+    ("base: learning/config/nope.yaml\nseeds: [1]\n", "base"),
+    ("base: learning/config/train_tqc_hp.yaml\nseeds: []\n", "seeds"),
+    ("base: learning/config/train_tqc_hp.yaml\nseeds: [1, 1]\n", "seeds"),
+    ("base: learning/config/train_tqc_hp.yaml\nseeds: [1]\ngrid: {env.reward: [tqc-hpp]}\n",
+     "env.reward"),
+    ("base: learning/config/train_tqc_hp.yaml\nseeds: [1]\ngrid: {learning_rat: [0.1]}\n",
+     "learning_rat"),
+    ("base: learning/config/train_tqc_hp.yaml\nseeds: [1]\nprotocols: [maze]\n", "protocols"),
+    ("base: learning/config/train_tqc_hp.yaml\nseeds: [1]\ncpus_per_trial: 0\n", "cpus_per_trial"),
+])
+def test_a_bad_sweep_file_exits_2_with_one_line(tmp_path, text, needle):
+    path = write(tmp_path, text)
+    r = run_cli("-m", "learning.sweep", str(path), "--out", str(tmp_path / "out"))
+    lines = r.stderr.strip().splitlines()
+    assert r.returncode == 2 and len(lines) == 1, r.stderr
+    assert needle in lines[0] and str(path) in lines[0]
+
+
+def test_a_grid_makes_one_group_per_combination_and_seed(tmp_path):
+    sweep = load_sweep(write(tmp_path, """
+base: learning/config/train_tqc_hp.yaml
+seeds: [1, 2, 3]
+grid: {env.domain_randomization: [false, true], gamma: [0.99, 0.995]}
+"""))
+    assert len(sweep.trials) == 12 and len({t.group for t in sweep.trials}) == 4
+    assert len({t.name for t in sweep.trials}) == 12
+
+
+def test_the_table_gives_mean_std_and_a_bootstrap_interval_over_seeds(tmp_path):
+    sweep = load_sweep(write(tmp_path, "base: learning/config/train_tqc_hp.yaml\n"
+                                       "seeds: [1, 2, 3]\n"))
+    values = [0.30, 0.28, 0.35]
+    results = {t.name: {"protocols": {"grid": {m: v for m in
+                                               ("rmse_x", "rmse_y", "rmse_z", "rmse_theta",
+                                                "settling_time_s", "mean_power_w",
+                                                "settled_fraction")}}}
+               for t, v in zip(sweep.trials, values, strict=True)}
+    row = next(r for r in aggregate(sweep, results) if r["metric"] == "rmse_z")
+    assert row["seeds"] == 3 and row["mean"] == pytest.approx(np.mean(values))
+    assert row["std"] == pytest.approx(np.std(values, ddof=1))
+    assert min(values) <= row["ci95_low"] < row["mean"] < row["ci95_high"] <= max(values)
+    assert bootstrap_interval(np.array([0.3])) == (0.3, 0.3)
+
+
+def test_a_killed_sweep_resumes_without_running_a_finished_trial_again(procs, tmp_path):
+    path = write(tmp_path, (ROOT / "sweeps" / "smoke.yaml").read_text()
+                 .replace("seeds: [1, 2]", "seeds: [1, 2, 3]")
+                 .replace("cpus_per_trial: 1", "cpus_per_trial: 2"))  # one trial at a time
+    out = tmp_path / "out"
+    cmd = [PYTHON, "-m", "learning.sweep", str(path), "--out", str(out)]
+    first = procs.start(*cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 150
+    while not list(out.glob("*/*/result.json")) and time.monotonic() < deadline:
+        time.sleep(0.5)
+    done = list(out.glob("*/*/result.json"))
+    assert done, "no trial finished"
+    os.killpg(first.pid, signal.SIGKILL)
+    first.wait()
+    stamps = {p: (p.stat().st_mtime_ns, p.read_bytes()) for p in done}
+    r = run_cli(*cmd[1:], timeout=240)
+    assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
+    for p, (mtime, data) in stamps.items():
+        assert p.stat().st_mtime_ns == mtime and p.read_bytes() == data
+        assert f"{p.parent.name}: done before, skipped" in r.stdout
+    assert len(list(out.glob("*/*/result.json"))) == 3
+    assert "| base | 3 |" in (out / "smoke" / "table.md").read_text()
