@@ -24,7 +24,7 @@ else
 RUN =
 endif
 
-.PHONY: all venv run-sim run-mission eval-goals ship-results ship-gains ship-policy sweep test test-fast lcmtypes spy replay bench bench-sim bench-power lint fit-power \
+.PHONY: all venv run-sim run-mission eval-goals ship-results ship-gains ship-policy sweep mcap test test-fast lcmtypes spy replay bench bench-sim bench-power lint fit-power \
         bench-controller bench-auth tune-pid train-hp train-ea fig2 eval eval-lcm faults clean help
 
 help:
@@ -121,6 +121,11 @@ fig2: $(STAMP)
 
 eval: $(STAMP)
 	$(PY) -m evaluation $(ARGS)
+
+# LOG=FILE.lcmlog [OUT=FILE.mcap]: a recorded log as MCAP for Foxglove
+mcap: $(STAMP)
+	@test -n "$(LOG)" || (echo "make mcap: give LOG=path/to/file.lcmlog" >&2; exit 2)
+	$(PY) -m foxglove_bridge.export "$(LOG)" $(OUT) $(ARGS)
 
 eval-goals: $(STAMP)
 	$(PY) -m evaluation.goals $(ARGS)

@@ -177,7 +177,8 @@ class Child:
 
 class Launcher:
     def __init__(self, launch: LaunchFile, url: str, prefix: str, log_path: Path | None,
-                 grace_s: float = 3.0, arguments: dict[str, str] | None = None):
+                 grace_s: float = 3.0, arguments: dict[str, str] | None = None,
+                 foxglove: bool = False):
         self.launch = launch
         self.url = url
         self.prefix = prefix
@@ -194,6 +195,9 @@ class Launcher:
             logger = ProcessSpec(name="logger", command=recorder_command(url, log_path),
                                  lcm_args=False, start_delay=0.6)
             specs.insert(0, logger)
+        if foxglove:  # before the others, so that a viewer sees the run from its start
+            specs.insert(1 if log_path else 0, ProcessSpec(
+                name="foxglove", command=["{python}", "-m", "foxglove_bridge"], start_delay=0.5))
         for spec in specs:
             self.children.append(Child(spec, resolve_command(spec, url, prefix, arguments), env,
                                        self.lock))
@@ -281,6 +285,8 @@ def main(argv=None) -> int:
                    help=f"where --log writes (default {RUNS_DIR / 'logs'})")
     p.add_argument("--log-file", default=None, help="exact log path (implies --log)")
     p.add_argument("--grace", type=float, default=3.0, help="seconds between SIGINT and SIGKILL")
+    p.add_argument("--foxglove", action="store_true",
+                   help="also serve every channel to Foxglove on ws://localhost:8765")
     add_auth_argument(p)
     args = p.parse_args(argv)
 
@@ -301,7 +307,8 @@ def main(argv=None) -> int:
                 launch, Path(args.log_dir))
             log_path = log_path.absolute()  # the children start in the repository root
             log_path.parent.mkdir(parents=True, exist_ok=True)
-        return Launcher(launch, url, args.prefix, log_path, args.grace, arguments).run()
+        return Launcher(launch, url, args.prefix, log_path, args.grace, arguments,
+                        args.foxglove).run()
 
     return run_main(PROG, body)
 

@@ -31,6 +31,8 @@ def main(argv=None) -> int:
     p.add_argument("--noise", choices=["on", "off"], default="on", help="sensor noise")
     p.add_argument("--lcm-url", default=None, help="LCM URL (default: LCM's own)")
     p.add_argument("--prefix", default="MOLA", help="channel prefix (default MOLA)")
+    p.add_argument("--foxglove", action="store_true",
+                   help="also serve the run to Foxglove on ws://localhost:8765")
     add_auth_argument(p)
     args = p.parse_args(argv)
 
@@ -49,6 +51,8 @@ def main(argv=None) -> int:
             launch_args += ["--lcm-url", args.lcm_url]
         if args.auth_key:
             launch_args += ["--auth-key", args.auth_key]
+        if args.foxglove:
+            launch_args.append("--foxglove")
         return launch_main(launch_args)
 
     return run_main(PROG, body)
