@@ -1,5 +1,5 @@
 # The verbs a user types. Every target installs what it needs into .venv first.
-#   make run-sim [CONTROLLER=pid|tqc-hp|tqc-ea] [ISOLATE=1]
+#   make run-sim [CONTROLLER=pid|tqc-hp|tqc-ea] [VEHICLE=mola|bluerov2_heavy] [ISOLATE=1]
 #   make run-mission MISSION=missions/survey.yaml [CONTROLLER=...] [ARGS=--lockstep]
 #   make test [ISOLATE=1]
 # Runs, evaluations and trainings write into the git-ignored runs/; `make ship-results`
@@ -13,6 +13,7 @@ TORCH_SPEC ?= torch==2.13.0
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 CONTROLLER ?= pid
+VEHICLE ?= mola
 MISSION ?=
 LOG ?=
 ISOLATE ?= 0
@@ -24,7 +25,7 @@ else
 RUN =
 endif
 
-.PHONY: all venv run-sim run-mission eval-goals ship-results ship-gains ship-policy sweep mcap test test-fast lcmtypes spy replay bench bench-sim bench-power lint fit-power \
+.PHONY: all venv run-sim run-mission eval-goals ship-results ship-gains ship-policy sweep mcap front test test-fast lcmtypes spy replay bench bench-sim bench-power lint fit-power \
         bench-controller bench-auth tune-pid train-hp train-ea fig2 eval eval-lcm faults clean help
 
 help:
@@ -42,11 +43,11 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 run-sim: $(STAMP)
-	$(RUN) $(PY) -m auvstack.run_sim --controller $(CONTROLLER) $(ARGS)
+	$(RUN) $(PY) -m auvstack.run_sim --controller $(CONTROLLER) --vehicle $(VEHICLE) $(ARGS)
 
 run-mission: $(STAMP)
 	@test -n "$(MISSION)" || (echo "make run-mission: give MISSION=path/to/mission.yaml" >&2; exit 2)
-	$(RUN) $(PY) -m mission_runner.fly "$(MISSION)" --controller $(CONTROLLER) $(ARGS)
+	$(RUN) $(PY) -m mission_runner.fly "$(MISSION)" --controller $(CONTROLLER) --vehicle $(VEHICLE) $(ARGS)
 
 test: $(STAMP)
 	$(RUN) $(PY) -m pytest -q $(ARGS)
@@ -91,10 +92,10 @@ fit-power: $(STAMP)
 
 # The lab writes into runs/; shipping gains or a policy into the repository is its own verb.
 tune-pid: $(STAMP)
-	$(PY) -m learning.tune $(ARGS)
+	$(PY) -m learning.tune --vehicle $(VEHICLE) $(ARGS)
 
 ship-gains: $(STAMP)
-	$(PY) -m learning.tune --ship $(ARGS)
+	$(PY) -m learning.tune --vehicle $(VEHICLE) --ship $(ARGS)
 
 train-hp: $(STAMP)
 	$(PY) -m learning.train --config learning/config/train_tqc_hp.yaml $(ARGS)
@@ -126,6 +127,10 @@ eval: $(STAMP)
 mcap: $(STAMP)
 	@test -n "$(LOG)" || (echo "make mcap: give LOG=path/to/file.lcmlog" >&2; exit 2)
 	$(PY) -m foxglove_bridge.export "$(LOG)" $(OUT) $(ARGS)
+
+# the PID family's power-accuracy front, the policies on it (runs/eval/front.md, .png)
+front: $(STAMP)
+	$(PY) -m evaluation.front $(ARGS)
 
 eval-goals: $(STAMP)
 	$(PY) -m evaluation.goals $(ARGS)

@@ -130,6 +130,22 @@ class Vehicle:
         """Thrust configuration matrix (6 × n)."""
         return thrust_configuration_matrix(self.thruster_positions, self.thruster_directions)
 
+    def fingerprint(self) -> str:
+        """A hash of what a learned controller depends on: thruster geometry, mass, CG and
+        inertia (rounded to 1e-9). Policies record it, so that a controller can refuse one
+        trained for another vehicle."""
+        import hashlib
+
+        values = np.concatenate([self.thruster_positions.ravel(),
+                                 self.thruster_directions.ravel(), [self.mass], self.r_g,
+                                 self.inertia_cg])
+        text = ",".join(f"{v:.9f}" for v in values)
+        return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+    def identity(self) -> dict:
+        """What a policy records of the vehicle it was trained for."""
+        return {"name": self.name, "fingerprint": self.fingerprint()}
+
     def with_payload(self, mass: float, position) -> Vehicle:
         """This vehicle with a point mass added (no added volume): new m, r_g, I_g."""
         p = np.asarray(position, dtype=float)

@@ -34,6 +34,8 @@ def main(argv=None) -> int:
                         "(default 200)")
     p.add_argument("--max-depth", type=float, default=100.0,
                    help="refuse a GOAL deeper than this, m (default 100)")
+    p.add_argument("--allow-vehicle-mismatch", action="store_true",
+                   help="fly a policy trained for another vehicle (a warning, not a refusal)")
     add_auth_argument(p)
     args = p.parse_args(argv)
 
@@ -53,7 +55,7 @@ def main(argv=None) -> int:
             raise ConfigError(str(err)) from None
         fix = parse_numbers(args.initial_fix, 3, "--initial-fix", "x,y,z")
         vehicle = load_vehicle(args.vehicle)
-        controller = load_controller(args.controller, vehicle)
+        controller = load_controller(args.controller, vehicle, args.allow_vehicle_mismatch)
         key = auth.key_from_args(args.auth_key)
         lc = lcmio.open_lcm(args.lcm_url, PROG)
         node = ControllerNode(controller, vehicle, lc, args.prefix, args.clock, args.nav,

@@ -13,7 +13,7 @@ import numpy as np
 from auvstack.errors import ConfigError
 from auvstack.vehicle import Vehicle
 from controller_node import task
-from controller_node.pid import TUNED_GAINS, CascadedPID, load_gains
+from controller_node.pid import CascadedPID, load_gains, tuned_gains_path
 from controller_node.policy_export import MLPPolicy
 
 MODELS_DIR = Path(__file__).resolve().parent / "models"  # package data: in every install
@@ -40,7 +40,14 @@ class PIDController:
     name = "PID"
     accepts_tilted_goals = True  # the cascade's errors are in the body frame at any goal
 
-    def __init__(self, vehicle: Vehicle, gains_path=TUNED_GAINS):
+    def __init__(self, vehicle: Vehicle, gains_path=None):
+        """The cascade with ``gains_path``, by default the vehicle's own tuned gains."""
+        if gains_path is None:
+            gains_path = tuned_gains_path(vehicle.name)
+            if not gains_path.is_file():
+                raise ConfigError(f"no tuned PID gains for {vehicle.name}: make tune-pid "
+                                  f"VEHICLE=... && make ship-gains VEHICLE=..., or pass a "
+                                  f"gains .yaml as the controller", source=str(gains_path))
         self.pid = CascadedPID(vehicle, load_gains(gains_path))
 
     def reset(self, n: int) -> None:
@@ -72,8 +79,40 @@ class PolicyController:
         return task.action_to_pwm(a)
 
 
-def load_controller(spec: str, vehicle: Vehicle) -> Controller:
-    """``pid``, ``tqc-hp``, ``tqc-ea``, a policy ``PATH.safetensors`` or a gains ``PATH.yaml``."""
+def trained_for(policy: MLPPolicy) -> dict:
+    """The vehicle a policy was trained for: its recorded identity, or, for a policy that
+    predates the record, the name of its training config's vehicle (``mola`` by default)."""
+    meta = policy.metadata
+    if "vehicle" in meta:
+        return meta["vehicle"]
+    from auvstack.vehicle import load_vehicle
+
+    key = meta.get("config", {}).get("env", {}).get("vehicle", "mola")
+    return load_vehicle(key).identity()
+
+
+def check_vehicle(policy: MLPPolicy, source: str, vehicle: Vehicle,
+                  allow_mismatch: bool = False) -> None:
+    """Refuse (ConfigError) a policy trained for another vehicle, unless ``allow_mismatch``,
+    which warns in one line instead."""
+    want = trained_for(policy)
+    have = vehicle.identity()
+    if want.get("fingerprint", have["fingerprint"]) == have["fingerprint"] and (
+            want["name"] == have["name"]):
+        return
+    text = (f"policy trained for {want['name']} (vehicle {want.get('fingerprint', '?')}), "
+            f"not for --vehicle {have['name']} ({have['fingerprint']})")
+    if not allow_mismatch:
+        raise ConfigError(f"{text}; --allow-vehicle-mismatch flies it anyway", source=source)
+    import sys
+
+    sys.stderr.write(f"warning: {source}: {text}: flying it anyway (--allow-vehicle-mismatch)\n")
+
+
+def load_controller(spec: str, vehicle: Vehicle, allow_vehicle_mismatch: bool = False
+                    ) -> Controller:
+    """``pid``, ``tqc-hp``, ``tqc-ea``, a policy ``PATH.safetensors`` or a gains ``PATH.yaml``.
+    A policy trained for another vehicle than ``vehicle`` is refused (:func:`check_vehicle`)."""
     if spec == "pid":
         return PIDController(vehicle)
     if spec in SHIPPED_POLICIES:
@@ -81,10 +120,14 @@ def load_controller(spec: str, vehicle: Vehicle) -> Controller:
         if not path.exists():
             raise ConfigError(f"controller '{spec}': shipped policy missing (train it with "
                               f"`make train-{spec.split('-')[1]}`)", source=str(path))
-        return PolicyController(MLPPolicy.load(path), spec.upper())
+        policy = MLPPolicy.load(path)
+        check_vehicle(policy, str(path), vehicle, allow_vehicle_mismatch)
+        return PolicyController(policy, spec.upper())
     p = Path(spec)
     if p.suffix == ".safetensors":
-        return PolicyController(MLPPolicy.load(p), p.stem)
+        policy = MLPPolicy.load(p)
+        check_vehicle(policy, str(p), vehicle, allow_vehicle_mismatch)
+        return PolicyController(policy, p.stem)
     if p.suffix in (".yaml", ".yml"):
         return PIDController(vehicle, p)
     if p.suffix == ".zip":

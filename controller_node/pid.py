@@ -20,7 +20,7 @@ saturated in that direction (conditional integration) and is clamped to its limi
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -32,7 +32,15 @@ from auvstack.vehicle import Vehicle
 from controller_node.allocation import Allocator
 
 CONFIG_DIR = Path(__file__).resolve().parent / "config"
-TUNED_GAINS = CONFIG_DIR / "pid_tuned.yaml"
+
+
+def tuned_gains_path(vehicle_name: str) -> Path:
+    """Each vehicle's default gains: ``config/pid_<name>.yaml`` (``make tune-pid
+    VEHICLE=...`` then ``make ship-gains VEHICLE=...`` writes one)."""
+    return CONFIG_DIR / f"pid_{vehicle_name.lower()}.yaml"
+
+
+TUNED_GAINS = tuned_gains_path("MOLA")
 _LOOP_KEYS = {"kp", "ki", "kd", "integral_limit", "output_limit"}
 
 
@@ -53,6 +61,12 @@ class PIDGains:
     def as_vector(self) -> np.ndarray:
         return np.concatenate([self.outer.kp, self.outer.ki, self.outer.kd,
                                self.inner.kp, self.inner.ki, self.inner.kd])
+
+    def with_twist_limit(self, scale: float) -> PIDGains:
+        """The same gains with the outer loop's output limit ν_max × ``scale``: a slower
+        (and, below 1, more frugal) PID of the same family."""
+        return PIDGains(replace(self.outer, output_limit=self.outer.output_limit * scale),
+                        self.inner)
 
     def to_dict(self) -> dict:
         def loop(g: LoopGains):

@@ -23,7 +23,6 @@ from auvstack.vehicle import load_vehicle
 from controller_node.controllers import MODELS_DIR, load_controller
 from evaluation.rollout import evaluate, fig3_index, paper_grid, rollout
 from power_monitor.model import PowerModel
-from sim_node import core
 
 ROOT = Path(__file__).resolve().parent.parent
 RUNS_EVAL = RUNS_DIR / "eval"
@@ -180,39 +179,6 @@ def training_curves(out: Path) -> None:
     plt.close(fig)
 
 
-def robustness(names, vehicle) -> str:
-    """PID gains and policies unchanged; the same 729 grid under four perturbations."""
-    from evaluation.dead_reckoning import rollout_dead_reckoning
-
-    cases = {
-        "(a) 2 kg payload 0.1 m below CG": (vehicle.with_payload(2.0, vehicle.r_g + [0, 0, 0.1]),
-                                             None),
-        "(b) thruster 1 failed": (vehicle, lambda v, n: core.make_params(
-            v, n, thrust_scale=np.array([0.0] + [1.0] * 7))),
-        "(c) 0.2 m/s current from the north": (vehicle, lambda v, n: core.make_params(
-            v, n, current_ned=(-0.2, 0.0, 0.0))),
-    }
-    lines = ["| case | controller | RMSE x (m) | RMSE y (m) | RMSE z (m) | θ RMSE (rad) | "
-             "t_s (s) | settled | power (W) |", "|---|---|---|---|---|---|---|---|---|"]
-
-    def row(case, name, m):
-        s = m.summary()
-        lines.append(f"| {case} | {name} | {fmt(s['rmse_x'])} | {fmt(s['rmse_y'])} | "
-                     f"{fmt(s['rmse_z'])} | {fmt(s['rmse_theta'])} | {fmt(s['settling_time_s'])}"
-                     f" | {s['settled']}/729 | {fmt(s['mean_power_w'])} |")
-
-    for case, (v, factory) in cases.items():
-        res = run_controllers(names, v, (lambda n, v=v, f=factory: f(v, n)) if factory else None)
-        for name, (_, m, _) in res.items():
-            row(case, name, m)
-    grid = paper_grid()
-    power = PowerModel(vehicle.supply_voltage)
-    for name in names:
-        traj = rollout_dead_reckoning(load_controller(name, vehicle), grid, vehicle, seed=0)
-        row("(d) sensor noise + dead reckoning", LABELS[name], evaluate(traj, power))
-    return "\n".join(lines) + "\n"
-
-
 def main(argv=None) -> int:
     p = OneLineArgumentParser(prog="evaluation", description=__doc__)
     p.add_argument("--controllers", default="pid,tqc-hp,tqc-ea")
@@ -261,10 +227,13 @@ def main(argv=None) -> int:
             figures(results, out)
             training_curves(out)
         if args.robustness:
-            rob = robustness(names, vehicle)
+            from evaluation import robustness
+
+            rob = robustness.run(names, vehicle, LABELS)
             (out / "robustness.md").write_text(
                 "# Robustness (PID gains and policies unchanged, 729 grid)\n\n"
-                "Command: `make eval ARGS=--robustness`.\n\n" + rob)
+                "Command: `make eval ARGS=--robustness` (evaluation/robustness.py has the "
+                "cases).\n\n" + rob)
             print(rob)
         return 0
 

@@ -11,9 +11,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from auvstack import DEFAULT_GOAL_POSITION, metrics
+from auvstack import CONTROL_PERIOD_S, DEFAULT_GOAL_POSITION, metrics
 from auvstack.rotations import euler_to_quat
-from auvstack.t200 import PWM_MAX, PWM_MIN
+from auvstack.t200 import PWM_MAX, PWM_MIN, PWM_STOP
 from auvstack.vehicle import Vehicle, load_vehicle
 from controller_node import task
 from power_monitor.model import PowerModel
@@ -62,19 +62,45 @@ class Trajectories:
 
 def rollout(controller, starts: np.ndarray, vehicle: Vehicle | None = None,
             params: core.Params | None = None, steps: int = EPISODE_STEPS,
-            goal=DEFAULT_GOAL_POSITION, goal_quaternion=task.GOAL_QUATERNION) -> Trajectories:
+            goal=DEFAULT_GOAL_POSITION, goal_quaternion=task.GOAL_QUATERNION,
+            latency: Latency | None = None) -> Trajectories:
     """Fly every start (rows x, y, z, roll, pitch, yaw) for ``steps`` control steps."""
     q0 = euler_to_quat(starts[:, 3], starts[:, 4], starts[:, 5])
     return rollout_poses(controller, starts[:, :3], q0, vehicle, params, steps, goal,
-                         goal_quaternion)
+                         goal_quaternion, latency)
+
+
+@dataclass(frozen=True)
+class Latency:
+    """Actuation delay: each command reaches the thrusters ``delay_s`` + U(0, ``jitter_s``)
+    into its step, the same draw for every vehicle of the batch, from the generator that
+    sim_node's ``--actuation-delay/--actuation-jitter`` use for a run of ``seed``."""
+
+    delay_s: float = 0.0
+    jitter_s: float = 0.0
+    seed: int = 0
+
+    def __post_init__(self):
+        if not (0 <= self.delay_s and 0 <= self.jitter_s
+                and self.delay_s + self.jitter_s <= CONTROL_PERIOD_S):
+            raise ValueError(f"latency {self.delay_s} + U(0, {self.jitter_s}) s must lie in "
+                             f"0-{CONTROL_PERIOD_S} s")
+
+    def generator(self):
+        rng = core.delay_generator(self.seed)
+        while True:
+            jitter = rng.uniform(0.0, self.jitter_s) if self.jitter_s else 0.0
+            yield min(CONTROL_PERIOD_S, self.delay_s + jitter)
 
 
 def rollout_poses(controller, position: np.ndarray, quaternion: np.ndarray,
                   vehicle: Vehicle | None = None, params: core.Params | None = None,
                   steps: int = EPISODE_STEPS, goal=DEFAULT_GOAL_POSITION,
-                  goal_quaternion=task.GOAL_QUATERNION) -> Trajectories:
+                  goal_quaternion=task.GOAL_QUATERNION,
+                  latency: Latency | None = None) -> Trajectories:
     """Fly N vehicles from rest at ``position`` (N, 3), ``quaternion`` (N, 4) to ``goal``
-    (3,) or (N, 3) with ``goal_quaternion`` (4,) or (N, 4), for ``steps`` control steps."""
+    (3,) or (N, 3) with ``goal_quaternion`` (4,) or (N, 4), for ``steps`` control steps;
+    with ``latency``, each command reaches the thrusters late (``core.step``)."""
     vehicle = vehicle or load_vehicle("mola")
     n = len(position)
     params = params or core.make_params(vehicle, n)
@@ -85,11 +111,17 @@ def rollout_poses(controller, position: np.ndarray, quaternion: np.ndarray,
     quat = np.empty((steps + 1, n, 4))
     pwm_log = np.empty((steps, n, vehicle.num_thrusters))
     pos[0], quat[0] = state.position, state.quaternion
+    delays = latency.generator() if latency is not None else None
+    applied = np.full((n, vehicle.num_thrusters), float(PWM_STOP))
     for k in range(steps):
         pwm = controller.act(state.position, state.quaternion, state.nu, goal, goal_quaternion)
         pwm = np.clip(np.round(pwm), PWM_MIN, PWM_MAX)  # integer µs, as on the wire
         pwm_log[k] = pwm
-        state = core.step(state, pwm, params)
+        if delays is None:
+            state = core.step(state, pwm, params)
+        else:
+            state = core.step(state, pwm, params, pwm_before=applied, delay_s=next(delays))
+        applied = pwm
         pos[k + 1], quat[k + 1] = state.position, state.quaternion
     e_p, e_th = task.pose_error(pos, quat, goal, goal_quaternion)
     return Trajectories(position=pos, quaternion=quat, pos_err=e_p, att_err=e_th, pwm=pwm_log)

@@ -52,7 +52,6 @@ thruster layout; what it knows of the layout it learned from the PID's flights.
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -63,7 +62,7 @@ from auvstack.errors import ConfigError
 from auvstack.vehicle import load_vehicle
 from controller_node import task
 from controller_node.controllers import PIDController
-from controller_node.pid import TUNED_GAINS, PIDGains, load_gains
+from controller_node.pid import TUNED_GAINS, load_gains
 from learning import REPO_ROOT as ROOT
 from learning.env import AUVBatch, EnvConfig
 
@@ -171,10 +170,7 @@ def demonstrator(vehicle, twist_limit_scale: float = 1.0,
     """The cascaded PID with the gains of ``gains_path`` (default the tuned ones), its
     outer-loop output limit ν_max × ``twist_limit_scale``."""
     controller = PIDController(vehicle, ROOT / gains_path)
-    g = controller.pid.gains
-    controller.pid.gains = PIDGains(
-        dataclasses.replace(g.outer, output_limit=g.outer.output_limit * twist_limit_scale),
-        g.inner)
+    controller.pid.gains = controller.pid.gains.with_twist_limit(twist_limit_scale)
     return controller
 
 

@@ -17,7 +17,7 @@ import gymnasium as gym
 import numpy as np
 from stable_baselines3.common.vec_env import VecEnv
 
-from auvstack import DEFAULT_GOAL_POSITION
+from auvstack import CONTROL_PERIOD_S, DEFAULT_GOAL_POSITION
 from auvstack.vehicle import Vehicle, load_vehicle, rigid_body_mass_matrix
 from controller_node import task
 from sim_node import core
@@ -38,6 +38,9 @@ class EnvConfig:
     randomization: dict = field(default_factory=lambda: {
         "mass": 0.1, "buoyancy": 0.01, "damping": 0.2, "thrust": 0.15})
     goal: tuple = DEFAULT_GOAL_POSITION
+    #: [low, high] s: each step's command reaches the thrusters U(low, high) into the step
+    #: (drawn per environment and step; ``core.step``'s actuation delay). [0, 0]: none.
+    actuation_delay_s: tuple = (0.0, 0.0)
 
     def validate(self) -> None:
         if self.reward not in task.REWARDS:
@@ -47,6 +50,12 @@ class EnvConfig:
                              f"choose {list(task.START_DISTRIBUTIONS)}")
         if self.episode_steps < 1 or self.reward_scale <= 0:
             raise ValueError("episode_steps must be >= 1 and reward_scale > 0")
+        d = self.actuation_delay_s
+        if (not isinstance(d, (list, tuple)) or len(d) != 2
+                or not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in d)
+                or not 0.0 <= d[0] <= d[1] <= CONTROL_PERIOD_S):
+            raise ValueError(f"actuation_delay_s must be [low, high] with 0 <= low <= high <= "
+                             f"{CONTROL_PERIOD_S} s, got {d!r}")
 
 
 def _randomize(params: core.Params, vehicle: Vehicle, idx: np.ndarray, rng, spread: dict):
@@ -110,7 +119,13 @@ class AUVBatch:
 
     def step(self, action: np.ndarray):
         action = np.clip(np.asarray(action, dtype=float).reshape(self.n, task.ACT_DIM), -1, 1)
-        self.state = core.step(self.state, task.action_to_pwm(action), self.params)
+        low, high = self.config.actuation_delay_s
+        if high > 0:
+            self.state = core.step(self.state, task.action_to_pwm(action), self.params,
+                                   pwm_before=task.action_to_pwm(self.prev_action),
+                                   delay_s=self.rng.uniform(low, high, self.n))
+        else:
+            self.state = core.step(self.state, task.action_to_pwm(action), self.params)
         e_p, e_theta = task.pose_error(self.state.position, self.state.quaternion, self.goal,
                                        task.GOAL_QUATERNION)
         r = task.reward(e_p, e_theta, action, self.prev_action, self.weights,

@@ -51,7 +51,8 @@ _KEYS = {"name", "algo", "seed", "n_envs", "total_env_steps", "gradient_steps", 
 _OPTIONAL = {"top_quantiles_to_drop_per_net", "n_quantiles", "n_critics", "ent_coef",
              "action_noise_std", "max_wall_time_s", "init_from", "learning_rate_final",
              "normalize_observations", "demonstrations", "n_steps", "target_entropy"}
-_ENV_KEYS = {"reward", "reward_scale", "start_distribution", "domain_randomization"}
+_ENV_KEYS = {"reward", "reward_scale", "start_distribution", "domain_randomization", "vehicle",
+             "actuation_delay_s"}
 
 
 def merged(base: dict, override: dict) -> dict:
@@ -137,6 +138,14 @@ def load_config(path: str, overrides: list[str] = ()) -> dict:
                            "[...]} for the actor's and the critics' own")
     c.keys(raw["env"], "env", set(), _ENV_KEYS)
     for key, value in raw["env"].items():
+        if key == "vehicle":
+            from auvstack.vehicle import load_vehicle
+
+            try:
+                load_vehicle(value)
+            except ConfigError as err:
+                c.fail("env.vehicle", str(err))
+            continue
         try:
             EnvConfig(**{key: value}).validate()
         except (ValueError, TypeError) as err:
@@ -436,6 +445,7 @@ def train(cfg: dict, out: Path, resume: bool = False) -> Path:
     steps = int(model.num_timesteps)  # < total_env_steps when max_wall_time_s stopped it
     meta = {
         "name": cfg["name"], "algo": cfg["algo"], "config": cfg, "seed": cfg["seed"],
+        "vehicle": trained_vehicle(cfg),
         "env_steps": steps, "gradient_steps": int(model._n_updates),
         "wall_time_s": round(wall, 1), "git_commit": commit, **extra,
     }
@@ -446,6 +456,13 @@ def train(cfg: dict, out: Path, resume: bool = False) -> Path:
     return out
 
 
+def trained_vehicle(cfg: dict) -> dict:
+    """The identity of the vehicle a config trains for (recorded in every policy)."""
+    from auvstack.vehicle import load_vehicle
+
+    return load_vehicle(cfg["env"].get("vehicle", "mola")).identity()
+
+
 def _stopped_run_meta(cfg: dict, run_dir: Path, steps: int, gradient_steps: int,
                       wall_s: float) -> dict:
     """meta.json of a run as if training had stopped at ``steps``: the run's commit and
@@ -453,6 +470,7 @@ def _stopped_run_meta(cfg: dict, run_dir: Path, steps: int, gradient_steps: int,
     commit, extra = run_start_record(run_dir)
     return {
         "name": cfg["name"], "algo": cfg["algo"], "config": {**cfg, "total_env_steps": steps},
+        "vehicle": trained_vehicle(cfg),
         "seed": cfg["seed"], "env_steps": steps, "gradient_steps": gradient_steps,
         "wall_time_s": round(wall_s, 1), "git_commit": commit, **extra,
     }

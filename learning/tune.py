@@ -12,7 +12,9 @@ Objective, on random starts (x, y within ±5 m of the goal, z 2-6 m, roll, pitch
 yaw uniform within ±π/2; seed fixed, disjoint from the 729 grid): the mean over
 episodes of RMSE_x + RMSE_y + RMSE_z + RMSE_θ + 0.02 · t_s, with an unsettled
 episode's t_s counted as 40 s (the paper's metrics, settling weighted so that 10 s
-weigh like 0.2 m of RMSE). Writes ``config/pid_tuned.yaml`` with the procedure.
+weigh like 0.2 m of RMSE). Writes ``runs/tune/pid_<vehicle>.yaml`` with the procedure;
+``--ship`` copies it over the vehicle's shipped gains
+(``controller_node/config/pid_<vehicle>.yaml``).
 """
 
 from __future__ import annotations
@@ -29,11 +31,11 @@ from auvstack import RUNS_DIR
 from auvstack.cli import OneLineArgumentParser, run_main
 from auvstack.vehicle import load_vehicle
 from controller_node import task
-from controller_node.pid import TUNED_GAINS, PIDGains, load_gains, save_gains
+from controller_node.pid import PIDGains, load_gains, save_gains, tuned_gains_path
 from learning import CONFIG_DIR
 
 START_GAINS = CONFIG_DIR / "pid_start.yaml"
-TUNE_OUT = RUNS_DIR / "tune" / "pid_tuned.yaml"
+TUNE_DIR = RUNS_DIR / "tune"
 
 BOUNDS = [(-2, 2)] * 8 + [(0.0, 0.3), (0.0, 0.3), (0.2, 1.5), (0.3, 2.0)]
 LIN, ANG = slice(0, 3), slice(3, 6)
@@ -71,28 +73,32 @@ def objective_of(metrics) -> float:
 
 def main(argv=None) -> int:
     p = OneLineArgumentParser(prog="learning.tune", description=__doc__)
-    p.add_argument("--starts", type=int, default=64)
-    p.add_argument("--maxiter", type=int, default=6)
-    p.add_argument("--popsize", type=int, default=5)
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--out", default=str(TUNE_OUT),
-                   help=f"where the tuned gains go (default {TUNE_OUT}; --ship copies them)")
+    p.add_argument("--vehicle", default="mola", help="mola, bluerov2_heavy or PATH.yaml")
+    p.add_argument("--starts", type=int, default=64, help="tuning starts (not the grid's)")
+    p.add_argument("--maxiter", type=int, default=6, help="differential evolution generations")
+    p.add_argument("--popsize", type=int, default=5, help="population per parameter")
+    p.add_argument("--seed", type=int, default=0, help="the optimiser's and starts' seed")
+    p.add_argument("--out", default=None,
+                   help=f"where the tuned gains go (default {TUNE_DIR}/pid_<vehicle>.yaml; "
+                        f"--ship copies them)")
     p.add_argument("--ship", action="store_true",
-                   help=f"no tuning: copy --out over the shipped gains {TUNED_GAINS.name}")
+                   help="no tuning: copy --out over the vehicle's shipped gains")
     args = p.parse_args(argv)
 
     def body():
+        vehicle = load_vehicle(args.vehicle)
+        shipped = tuned_gains_path(vehicle.name)
+        args.out = args.out or str(TUNE_DIR / shipped.name)
         if args.ship:
             import shutil
 
             load_gains(args.out)  # a gains file that loads, or exit 2 naming it
-            shutil.copy2(args.out, TUNED_GAINS)
-            print(f"shipped {args.out} -> {TUNED_GAINS}")
+            shutil.copy2(args.out, shipped)
+            print(f"shipped {args.out} -> {shipped}")
             return 0
         from controller_node.controllers import PIDController
         from evaluation.rollout import evaluate, paper_grid, rollout
 
-        vehicle = load_vehicle("mola")
         base = load_gains(START_GAINS)
         starts = tuning_starts(args.starts, args.seed + 12345)
         grid = paper_grid()
@@ -120,7 +126,7 @@ def main(argv=None) -> int:
         best = gains_from_vector(res.x, base)
         tuning = {
             "procedure": "scipy.optimize.differential_evolution over 12 structured factors "
-                         "(learning/tune.py docstring)",
+                         "(learning/tune.py docstring)", "vehicle": vehicle.name,
             "seed": args.seed, "starts": args.starts, "start_seed": args.seed + 12345,
             "maxiter": args.maxiter, "popsize": args.popsize,
             "objective": "mean(RMSE_x + RMSE_y + RMSE_z + RMSE_theta + 0.02 t_s), "

@@ -44,6 +44,11 @@ def build_parser():
     p.add_argument("--initial-pose", default="0,0,4,0,0,0",
                    help="x,y,z,roll,pitch,yaw before the first SIM_RESET (default the goal)")
     p.add_argument("--max-steps", type=int, default=None, help="stop after this many steps")
+    p.add_argument("--actuation-delay", type=float, default=0.0, metavar="S",
+                   help="lockstep: each PWM reaches the thrusters S seconds into its step "
+                        "(0-0.05, default 0; the wall clock has the real one)")
+    p.add_argument("--actuation-jitter", type=float, default=0.0, metavar="S",
+                   help="lockstep: plus a uniform 0-S seconds, seeded by --seed (default 0)")
     add_auth_argument(p)
     return p
 
@@ -63,6 +68,13 @@ def main(argv=None) -> int:
 
         if args.watchdog <= 0 or args.tick_timeout <= 0 or args.substeps < 1:
             raise ConfigError("--watchdog and --tick-timeout must be > 0, --substeps >= 1")
+        delay, jitter = args.actuation_delay, args.actuation_jitter
+        if not (0 <= delay <= 0.05 and 0 <= jitter <= 0.05 and delay + jitter <= 0.05):
+            raise ConfigError(f"--actuation-delay {delay} and --actuation-jitter {jitter}: "
+                              f"each and their sum must lie in 0-0.05 s (one control step)")
+        if (delay or jitter) and not args.lockstep:
+            raise ConfigError("--actuation-delay/--actuation-jitter are for lockstep; the wall "
+                              "clock applies each PWM when it arrives")
         current = parse_numbers(args.current, 3, "--current", "N,E,D (m/s)")
         vehicle = load_vehicle(args.vehicle)
         pose = parse_pose(args.initial_pose)
@@ -71,7 +83,7 @@ def main(argv=None) -> int:
         sim = Simulator(vehicle, noise=args.noise == "on", seed=args.seed,
                         substeps=args.substeps, current_ned=current)
         node = SimNode(sim, lc, args.prefix, args.watchdog, args.tick_timeout, pose,
-                       auth.Verifier(key) if key else None)
+                       auth.Verifier(key) if key else None, delay, jitter, args.seed)
 
         def stop(signum, frame):
             node.running = False
@@ -85,6 +97,7 @@ def main(argv=None) -> int:
             node.run_lockstep(args.max_steps)
         else:
             node.run_wall(args.max_steps)
+            node.report_latency()
         by_channel = ", ".join(f"{c} {n}" for c, n in sorted(node.rejects.by_channel.items()))
         sys.stderr.write(f"{PROG}: stopped; {node.rejects.count} messages rejected in all"
                          f"{f' ({by_channel})' if by_channel else ''}\n")

@@ -318,9 +318,10 @@ def _rk4_one(x, pwm, i, h, substeps, scratch, table_pwm, table_thrust, M_inv, ma
 @nb.njit(cache=True, parallel=True)
 def _rk4_batch_parallel(x, pwm, h, substeps, table_pwm, table_thrust, M_inv, mass, r_g, I_o,
                         MA, Dl, Dq, W, B, r_b, T, ts, tau_r, vc):
+    """Every vehicle i over ``substeps`` RK4 steps of its own ``h[i]``."""
     scratch = np.empty((x.shape[0], 6, x.shape[1]))
     for i in nb.prange(x.shape[0]):
-        _rk4_one(x[i], pwm[i], i, h, substeps, scratch[i], table_pwm, table_thrust, M_inv,
+        _rk4_one(x[i], pwm[i], i, h[i], substeps, scratch[i], table_pwm, table_thrust, M_inv,
                  mass, r_g, I_o, MA, Dl, Dq, W, B, r_b, T, ts, tau_r, vc)
 
 
@@ -329,7 +330,7 @@ def _rk4_batch_serial(x, pwm, h, substeps, table_pwm, table_thrust, M_inv, mass,
                       MA, Dl, Dq, W, B, r_b, T, ts, tau_r, vc):
     scratch = np.empty((6, x.shape[1]))
     for i in range(x.shape[0]):
-        _rk4_one(x[i], pwm[i], i, h, substeps, scratch, table_pwm, table_thrust, M_inv,
+        _rk4_one(x[i], pwm[i], i, h[i], substeps, scratch, table_pwm, table_thrust, M_inv,
                  mass, r_g, I_o, MA, Dl, Dq, W, B, r_b, T, ts, tau_r, vc)
 
 
@@ -372,21 +373,46 @@ def step(
     params: Params,
     dt: float = CONTROL_PERIOD_S,
     substeps: int = DEFAULT_SUBSTEPS,
+    pwm_before: np.ndarray | None = None,
+    delay_s=None,
 ) -> SimState:
     """Advance every vehicle by ``dt`` under PWM held constant (RK4, ``substeps`` steps).
 
     ``pwm_us`` has shape (N, n_thrusters); values are clamped to 1100-1900 µs as an ESC
     does, non-finite values stop that thruster.
+
+    Actuation delay: with ``pwm_before`` (N, n) and ``delay_s`` (scalar or (N,), each in
+    [0, dt]), vehicle i holds ``pwm_before`` for its first ``delay_s[i]`` and ``pwm_us``
+    for the rest of the step (``substeps`` RK4 steps in each part): the command computed
+    from the state at t_k reaches the thrusters at t_k + delay, as on a vehicle.
     """
     x = np.array(state.x, dtype=float, order="C", copy=True)
     pwm = np.asarray(pwm_us, dtype=float)
-    if pwm.shape != (x.shape[0], x.shape[1] - NUM_RIGID):
+    n = x.shape[0]
+    if pwm.shape != (n, x.shape[1] - NUM_RIGID):
         raise ValueError(
-            f"pwm_us has shape {pwm.shape}, expected {(x.shape[0], x.shape[1] - NUM_RIGID)}"
+            f"pwm_us has shape {pwm.shape}, expected {(n, x.shape[1] - NUM_RIGID)}"
         )
-    kernel = _rk4_batch_parallel if x.shape[0] >= _PARALLEL_MIN_BATCH else _rk4_batch_serial
-    kernel(x, np.ascontiguousarray(pwm), dt / substeps, substeps, *_kernel_args(params))
+    kernel = _rk4_batch_parallel if n >= _PARALLEL_MIN_BATCH else _rk4_batch_serial
+    if delay_s is None:
+        kernel(x, np.ascontiguousarray(pwm), np.full(n, dt / substeps), substeps,
+               *_kernel_args(params))
+        return SimState(x=x, t=state.t + dt)
+    delay = np.broadcast_to(np.asarray(delay_s, dtype=float), (n,))
+    if pwm_before is None or np.shape(pwm_before) != pwm.shape:
+        raise ValueError(f"an actuation delay needs pwm_before of shape {pwm.shape}")
+    if not np.all((delay >= 0.0) & (delay <= dt)):
+        raise ValueError(f"actuation delays must lie in [0, {dt}] s")
+    args = _kernel_args(params)
+    kernel(x, np.ascontiguousarray(pwm_before, dtype=float), delay / substeps, substeps, *args)
+    kernel(x, np.ascontiguousarray(pwm), (dt - delay) / substeps, substeps, *args)
     return SimState(x=x, t=state.t + dt)
+
+
+def delay_generator(seed: int) -> np.random.Generator:
+    """The actuation jitter's generator for a run of ``seed``, apart from the sensors' noise:
+    sim_node's lockstep and the in-process protocol draw the same sequence from it."""
+    return np.random.default_rng([seed, 7])
 
 
 def kinetic_energy(state: SimState, params: Params) -> np.ndarray:

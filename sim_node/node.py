@@ -1,16 +1,23 @@
 """sim_node's LCM shell: decode -> validate -> Simulator -> encode (INTERFACE.md).
 
-Wall clock: integrates in real time at 20 Hz with the newest valid PWM; the watchdog
-drops every thruster to 1500 µs when no valid PWM arrived for ``--watchdog`` seconds.
+Wall clock: publishes the sensors every 50 ms and applies each valid PWM from the moment
+it arrives, as an ESC does: the step is integrated up to the arrival under the previous
+command, then under the new one. It measures that actuation latency (PWM arrival after
+the step's sensors) and reports it every 10 s and when it stops. The watchdog drops
+every thruster to 1500 µs when no valid PWM arrived for ``--watchdog`` seconds.
 Lockstep: for step k publishes the sensors due at t_k, SIM_STATE, SIM_TICK; waits for
 the THRUSTER_PWM stamped t_k; applies it; integrates to t_k + 50 ms. A lost message
 cannot deadlock the loop, nor change the run: every ``--tick-timeout`` seconds without
 the PWM, sim_node re-publishes everything of step k (the same bytes: sensors, SIM_STATE,
-SIM_TICK), and controller_node answers tick k only with the inputs stamped t_k.
+SIM_TICK), and controller_node answers tick k only with the inputs stamped t_k. With
+``--actuation-delay D [--actuation-jitter J]`` each PWM reaches the thrusters D + U(0, J)
+seconds into its step (the previous PWM holds until then; seeded by ``--seed``): the
+latency of a real vehicle, in a run that stays exactly reproducible.
 """
 
 from __future__ import annotations
 
+import sys
 import time
 
 import auvlcm
@@ -18,17 +25,21 @@ import numpy as np
 
 from auvstack import CONTROL_PERIOD_S, auth, lcmio, messages
 from auvstack.t200 import PWM_STOP
+from sim_node.core import delay_generator
 from sim_node.simulator import Simulator
 
 PROG = "sim_node"
+
 # Lockstep: how long to poll for the PWM before blocking (lcmio.handle_soon).
 LOCKSTEP_SPIN_S = 0.002
+LATENCY_REPORT_S = 10.0
 
 
 class SimNode:
     def __init__(self, sim: Simulator, lc, prefix: str, watchdog_s: float = 0.5,
                  tick_timeout_s: float = 0.1, initial_pose=None,
-                 verifier: auth.Verifier | None = None):
+                 verifier: auth.Verifier | None = None, actuation_delay_s: float = 0.0,
+                 actuation_jitter_s: float = 0.0, seed: int = 0):
         self.sim = sim
         self.lc = lc
         self.ch = lcmio.Channels(prefix)
@@ -45,6 +56,10 @@ class SimNode:
         self.step_messages: list[tuple[str, bytes]] = []  # lockstep: what step k published
         self.recording_step = False
         self.republished_steps = 0
+        self.actuation_delay_s = actuation_delay_s
+        self.actuation_jitter_s = actuation_jitter_s
+        self.delay_rng = delay_generator(seed)
+        self.latencies_s: list[float] = []  # wall clock: PWM arrival after the step's sensors
         self.running = True
         subs = lcmio.SafeSubscriber(lc, self.rejects)
         auth.subscribe_command(subs, self.ch.THRUSTER_PWM, auvlcm.thruster_pwm_t, self._on_pwm,
@@ -111,9 +126,9 @@ class SimNode:
         tick.step = self.sim.step_index
         self._publish(self.ch.SIM_TICK, tick, stamp_us)
 
-    def apply(self, pwm: np.ndarray, stamp_us: int) -> None:
+    def apply(self, pwm: np.ndarray, stamp_us: int, delay_s: float | None = None) -> None:
         self._publish(self.ch.THRUSTER_APPLIED, messages.pwm_msg(pwm), stamp_us)
-        self.sim.advance(pwm)
+        self.sim.advance(pwm, delay_s)
 
     def _take_reset(self) -> bool:
         if self.pending_reset is None:
@@ -121,6 +136,7 @@ class SimNode:
         p, q, nu, seed = self.pending_reset
         self.pending_reset = None
         self.sim.reset(p, q, nu, seed)
+        self.delay_rng = delay_generator(seed)
         self.latest_pwm = None
         self.latest_pwm_stamp = None
         return True
@@ -155,25 +171,64 @@ class SimNode:
                 lcmio.handle_soon(self.lc, LOCKSTEP_SPIN_S, max(1, remaining * 1000))
             if reset or not self.running:
                 continue
-            self.apply(self.latest_pwm, t_k)
+            self.apply(self.latest_pwm, t_k, self._lockstep_delay())
             steps += 1
+
+    def _lockstep_delay(self) -> float | None:
+        if self.actuation_delay_s == 0 and self.actuation_jitter_s == 0:
+            return None
+        jitter = self.delay_rng.uniform(0.0, self.actuation_jitter_s) if (
+            self.actuation_jitter_s) else 0.0
+        return min(CONTROL_PERIOD_S, self.actuation_delay_s + jitter)
 
     def run_wall(self, max_steps: int | None = None) -> None:
         period = CONTROL_PERIOD_S
         next_t = time.monotonic()
         steps = 0
+        step_start, integrated, applied_arrival = None, 0.0, -np.inf
+        next_report = time.monotonic() + LATENCY_REPORT_S
         while self.running and (max_steps is None or steps < max_steps):
             now = time.monotonic()
             while now < next_t:
                 lcmio.handle(self.lc, max(1, (next_t - now) * 1000))
                 now = time.monotonic()
+                if step_start is not None and self.latest_pwm_wall > applied_arrival:
+                    # A PWM arrived during the step: the old one up to its arrival, then it.
+                    offset = min(max(self.latest_pwm_wall - step_start, 0.0), period)
+                    self.sim.integrate(offset - integrated)
+                    integrated, applied_arrival = offset, self.latest_pwm_wall
+                    self.sim.apply(self.latest_pwm)
+                    self.latencies_s.append(offset)
+            if step_start is not None:
+                self.sim.integrate(period - integrated)
+                self.sim.end_step()
+                steps += 1
             next_t += period
             if now - next_t > 1.0:  # fell far behind (suspended): do not catch up in a burst
                 next_t = now + period
-            self._take_reset()
+            if self._take_reset():
+                applied_arrival = time.monotonic()
+            fresh = self.latest_pwm is not None and now - self.latest_pwm_wall <= self.watchdog_s
+            if not fresh:
+                self.sim.apply(np.full(self.n, float(PWM_STOP)))
             stamp = lcmio.now_us()
             self.publish_observations(stamp)
-            fresh = self.latest_pwm is not None and now - self.latest_pwm_wall <= self.watchdog_s
-            pwm = self.latest_pwm if fresh else np.full(self.n, float(PWM_STOP))
-            self.apply(pwm, stamp)
-            steps += 1
+            self._publish(self.ch.THRUSTER_APPLIED, messages.pwm_msg(self.sim.applied_pwm[0]),
+                          stamp)
+            step_start, integrated = time.monotonic(), 0.0
+            if now >= next_report:
+                self.report_latency()
+                next_report = now + LATENCY_REPORT_S
+
+    def report_latency(self) -> str:
+        """One line on the actuation latency measured so far (wall clock)."""
+        if not self.latencies_s:
+            line = f"{PROG}: actuation latency: no PWM yet"
+        else:
+            ms = np.array(self.latencies_s) * 1e3
+            line = (f"{PROG}: actuation latency (PWM arrival after the step's sensors) over "
+                    f"{len(ms)} commands: p50 {np.percentile(ms, 50):.1f} ms, p99 "
+                    f"{np.percentile(ms, 99):.1f} ms, max {ms.max():.1f} ms")
+        sys.stderr.write(line + "\n")
+        sys.stderr.flush()
+        return line

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from auvstack import CONTROL_PERIOD_S
-from auvstack.t200 import PWM_STOP
+from auvstack.t200 import PWM_MAX, PWM_MIN, PWM_STOP
 from auvstack.vehicle import Vehicle, due
 from sim_node import core, sensors
 
@@ -66,9 +66,30 @@ class Simulator:
             depth = sensors.depth(s.position, v, self.rng, self.noise)
         return Readings(dvl, imu, depth)
 
-    def advance(self, pwm_us) -> None:
-        """Apply PWM (clamped by the core) over one 50 ms control step."""
-        self.applied_pwm = np.clip(np.asarray(pwm_us, dtype=float).reshape(1, -1), 1100, 1900)
-        self.state = core.step(self.state, self.applied_pwm, self.params,
-                               substeps=self.substeps)
+    def advance(self, pwm_us, delay_s: float | None = None) -> None:
+        """Apply PWM (clamped by the core) over one 50 ms control step; with ``delay_s``
+        the previous PWM holds for that long first (an actuation delay, ``core.step``)."""
+        pwm = np.clip(np.asarray(pwm_us, dtype=float).reshape(1, -1), PWM_MIN, PWM_MAX)
+        if delay_s is None:
+            self.state = core.step(self.state, pwm, self.params, substeps=self.substeps)
+        else:
+            self.state = core.step(self.state, pwm, self.params, substeps=self.substeps,
+                                   pwm_before=self.applied_pwm, delay_s=delay_s)
+        self.applied_pwm = pwm
+        self.step_index += 1
+
+    def integrate(self, dt_s: float) -> None:
+        """Wall clock: integrate ``dt_s`` (≤ one step) under the PWM applied now, with RK4
+        steps no longer than the control step's (``substeps`` per 50 ms)."""
+        if dt_s <= 0:
+            return
+        n = max(1, int(np.ceil(self.substeps * dt_s / CONTROL_PERIOD_S - 1e-9)))
+        self.state = core.step(self.state, self.applied_pwm, self.params, dt=dt_s, substeps=n)
+
+    def apply(self, pwm_us) -> None:
+        """Wall clock: the PWM from now on (clamped as the ESC does)."""
+        self.applied_pwm = np.clip(np.asarray(pwm_us, dtype=float).reshape(1, -1),
+                                   PWM_MIN, PWM_MAX)
+
+    def end_step(self) -> None:
         self.step_index += 1

@@ -124,6 +124,9 @@ def test_training_checkpoints_and_resumes(tmp_path):
                        "--total-steps", "3200"]) == 0
     meta = json.loads((out / "meta.json").read_text())
     assert meta["env_steps"] == 3200 and meta["wall_time_s"] >= first["wall_time_s"]
+    from auvstack.vehicle import load_vehicle
+
+    assert meta["vehicle"] == load_vehicle("mola").identity()  # what the policy was for
     steps = np.genfromtxt(out / "progress.csv", delimiter=",", names=True)["env_steps"]
     assert steps.max() > 1600
     # A weights-only snapshot per checkpoint (the learning curve on the grid).

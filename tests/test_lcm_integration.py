@@ -154,3 +154,21 @@ def test_wall_clock_controller_locks_its_timer_to_the_samples(procs, lcm_url):
           f"{len(lags)} steps), 90th percentile {1e3 * p90:.1f} ms, max {1e3 * max(lags):.1f} ms")
     assert len(lags) >= 35
     assert 0.004 < np.median(lags) < 0.02 and p90 < 0.025
+
+
+def test_lockstep_with_an_actuation_delay_equals_the_in_process_protocol(procs, lcm_url):
+    """--actuation-delay and jitter: the delayed run, over LCM and in-process, bit for bit."""
+    from evaluation.rollout import Latency
+
+    start_lockstep_stack(procs, lcm_url, "tqc-hp", noise="off",
+                         extra_sim=("--actuation-delay", "0.025", "--actuation-jitter", "0.01"))
+    bus = Bus(lcm_url)
+    p, _ = positions(run_lockstep_episode(bus, FIG3_START, 400, seed=3))
+    v = load_vehicle("mola")
+    from controller_node.controllers import load_controller
+
+    delayed = rollout(load_controller("tqc-hp", v), np.array([FIG3_START]), v, steps=400,
+                      latency=Latency(0.025, 0.01, seed=3))
+    np.testing.assert_array_equal(p, delayed.position[:, 0])
+    plain = rollout(load_controller("tqc-hp", v), np.array([FIG3_START]), v, steps=400)
+    assert np.abs(plain.position[:, 0] - p).max() > 1e-3  # the delay changed the flight

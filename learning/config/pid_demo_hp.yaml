@@ -71,7 +71,7 @@ inner:
   - 30.0
   - 30.0
 tuning:
-  derived_from: controller_node/config/pid_tuned.yaml
+  derived_from: controller_node/config/pid_mola.yaml
   by: python learning/pid_demonstrator.py (angular outer kp x1.5, angular outer output_limit
     x1.5, angular and heave inner kp, kd x2)
   use: demonstrator of TQC-HP (config/train_tqc_hp.yaml), not the baseline

@@ -1,0 +1,135 @@
+"""``make front``: the tuned PID family's power-accuracy front on the 729 grid, with the policies.
+
+    python -m evaluation.front [--scales 0.4,0.5,...,1.2] [--out runs/eval]
+
+The family: the tuned gains and the attitude-stiff gains (TQC-HP's demonstrator), each
+with its outer loop's output limit ν_max × scale (``PIDGains.with_twist_limit``). Every
+member and every shipped policy flies the 729 grid; ``front.md`` lists mean power,
+‖e_p‖ RMSE, the per-axis RMSEs, θ and t_s, and says for each policy which PIDs it is
+beyond: drawing no more power than that PID and better in all five of x, y, z, θ and
+t_s. ``front.png`` plots power against ‖e_p‖ RMSE and against t_s.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from auvstack import RUNS_DIR
+from auvstack.cli import OneLineArgumentParser, run_main
+from auvstack.errors import ConfigError
+from auvstack.vehicle import load_vehicle
+from controller_node.controllers import PIDController, load_controller
+from controller_node.pid import TUNED_GAINS, load_gains
+from evaluation.rollout import evaluate, paper_grid, rollout
+from power_monitor.model import PowerModel
+
+STIFF_GAINS = Path(__file__).resolve().parent.parent / "learning" / "config" / "pid_demo_hp.yaml"
+DEFAULT_SCALES = tuple(round(0.4 + 0.1 * i, 1) for i in range(9))
+FIVE = ("rmse_x", "rmse_y", "rmse_z", "rmse_theta", "settling_time_s")
+
+
+def point(controller, vehicle, power) -> dict:
+    m = evaluate(rollout(controller, paper_grid(), vehicle), power)
+    s = m.summary()
+    return {"power": s["mean_power_w"][0], "rmse": s["rmse_position"][0],
+            "settled": s["settled"], **{k: s[k][0] for k in FIVE}}
+
+
+def beyond(policy: dict, pid: dict) -> bool:
+    """The policy draws no more power than ``pid`` and beats it in all five metrics."""
+    return policy["power"] <= pid["power"] and all(policy[k] < pid[k] for k in FIVE)
+
+
+def main(argv=None) -> int:
+    p = OneLineArgumentParser(prog="evaluation.front", description=__doc__.split("\n\n")[0])
+    p.add_argument("--scales", default=",".join(str(s) for s in DEFAULT_SCALES),
+                   help="ν_max scales, comma-separated (default 0.4 to 1.2 by 0.1)")
+    p.add_argument("--policies", default="tqc-hp,tqc-ea", help="policies to place on the front")
+    p.add_argument("--out", default=str(RUNS_DIR / "eval"), help="output folder")
+    args = p.parse_args(argv)
+
+    def body():
+        try:
+            scales = [float(s) for s in args.scales.split(",")]
+        except ValueError:
+            raise ConfigError(f"--scales '{args.scales}': expected numbers") from None
+        if not scales or any(not 0 < s <= 3 for s in scales):
+            raise ConfigError(f"--scales '{args.scales}': each must lie in (0, 3]")
+        vehicle = load_vehicle("mola")
+        power = PowerModel(vehicle.supply_voltage)
+        family = {}
+        for label, path in (("tuned", TUNED_GAINS), ("attitude-stiff", STIFF_GAINS)):
+            base = load_gains(path)
+            for s in scales:
+                c = PIDController(vehicle, path)
+                c.pid.gains = base.with_twist_limit(s)
+                family[f"PID {label} ×{s:g}"] = point(c, vehicle, power)
+                print(f"front: PID {label} ×{s:g}: {family[f'PID {label} ×{s:g}']['power']:.1f} W",
+                      flush=True)
+        policies = {n.upper(): point(load_controller(n, vehicle), vehicle, power)
+                    for n in args.policies.split(",") if n}
+        out = Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        text = report(family, policies)
+        (out / "front.md").write_text(text)
+        figure(family, policies, out / "front.png")
+        print(text)
+        print(f"front: wrote {out / 'front.md'} and {out / 'front.png'}")
+        return 0
+
+    return run_main("evaluation.front", body)
+
+
+def report(family: dict, policies: dict) -> str:
+    lines = ["# The PID family's power-accuracy front on the 729 grid", "",
+             "Command: `make front`. ‖e_p‖ is the RMSE of the position error's norm.", "",
+             "| controller | power (W) | ‖e_p‖ RMSE (m) | x / y / z RMSE (m) | θ (rad) | t_s (s) "
+             "| settled |", "|---|---|---|---|---|---|---|"]
+    for name, r in {**family, **policies}.items():
+        lines.append(f"| {name} | {r['power']:.1f} | {r['rmse']:.3f} | {r['rmse_x']:.3f} / "
+                     f"{r['rmse_y']:.3f} / {r['rmse_z']:.3f} | {r['rmse_theta']:.3f} | "
+                     f"{r['settling_time_s']:.2f} | {r['settled']}/729 |")
+    lines += ["", "## Beyond the front?", ""]
+    for name, r in policies.items():
+        won = [n for n, f in family.items() if beyond(r, f)]
+        cheaper = [n for n, f in family.items() if r["power"] <= f["power"]]
+        if won:
+            lines.append(f"- {name} is beyond {len(won)} of the {len(family)} PIDs: it draws no "
+                         f"more power and beats each in x, y, z, θ and t_s: {', '.join(won)}.")
+        else:
+            lines.append(f"- {name} is beyond none: of the {len(cheaper)} PIDs that draw at "
+                         f"least its power, none is worse than it in all five metrics.")
+    return "\n".join(lines) + "\n"
+
+
+def figure(family: dict, policies: dict, path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
+    for ax, key, label in ((axes[0], "rmse", "‖e_p‖ RMSE (m)"),
+                           (axes[1], "settling_time_s", "t_s (s)")):
+        for gains, marker in (("tuned", "o-"), ("attitude-stiff", "s-")):
+            members = [(n, r) for n, r in family.items() if f"PID {gains} " in n]
+            ax.plot([r[key] for _, r in members], [r["power"] for _, r in members], marker,
+                    label=f"PID {gains}, ν_max × 0.4-1.2", alpha=0.8)
+            for n, r in members[:: max(1, len(members) // 4)]:
+                ax.annotate(n.split("×")[1], (r[key], r["power"]), fontsize=7,
+                            textcoords="offset points", xytext=(3, 3))
+        for n, r in policies.items():
+            ax.plot(r[key], r["power"], "*", markersize=14, label=n)
+        ax.set_xlabel(label)
+        ax.set_ylabel("mean power (W)")
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=8)
+    fig.suptitle("Power against accuracy on the 729 grid: the PID family and the policies")
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
