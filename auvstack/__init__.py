@@ -16,6 +16,10 @@ VEHICLES_DIR = PACKAGE_DIR / "vehicles"
 DEFAULT_GOAL_POSITION = (0.0, 0.0, 4.0)
 #: Control period of the whole stack (the paper's 50 ms, 20 Hz).
 CONTROL_PERIOD_S = 0.05
+#: The paper's episode: 40 s, 800 control steps.
+EPISODE_STEPS = 800
+#: The paper's Fig. 3 start: x, y, z (m), roll, pitch, yaw (rad).
+FIG3_START = (-5.0, -5.0, 6.0, -1.5707963267948966, 1.5707963267948966, -1.5707963267948966)
 
 #: Where runs, trainings, evaluations and sweeps write: ``runs/`` under the working
 #: directory (git-ignored in the repository), or ``$MOLA_RUNS_DIR``. Shipping into

@@ -11,7 +11,12 @@ from auvstack.lcmio import DEFAULT_PREFIX
 
 
 class OneLineArgumentParser(argparse.ArgumentParser):
-    """argparse that reports a bad argument as one line (``prog: error: ...``), exit 2."""
+    """argparse that reports a bad argument as one line (``prog: error: ...``), exit 2, and
+    prints usage docstrings with their own layout (RawDescriptionHelpFormatter)."""
+
+    def __init__(self, *args, **kwargs):
+        kwargs.setdefault("formatter_class", argparse.RawDescriptionHelpFormatter)
+        super().__init__(*args, **kwargs)
 
     def error(self, message: str):  # noqa: D401 - argparse API
         sys.stderr.write(f"{self.prog}: error: {message}\n")

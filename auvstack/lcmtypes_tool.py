@@ -83,8 +83,11 @@ def spy(extra: list[str]) -> int:
 
 def main(argv: list[str] | None = None) -> int:
     parser = OneLineArgumentParser(prog="lcmtypes_tool", description=__doc__)
-    parser.add_argument("action", choices=["generate", "jar", "spy"])
-    parser.add_argument("--out", type=Path, default=PYTHON_OUT)
+    parser.add_argument("action", choices=["generate", "jar", "spy"],
+                        help="generate: Python bindings with lcm-gen; jar: the Java types for "
+                             "lcm-spy; spy: run lcm-spy with them")
+    parser.add_argument("--out", type=Path, default=PYTHON_OUT,
+                        help="generate: where the Python packages go (default lcmtypes/python)")
     args, extra = parser.parse_known_args(argv)
 
     def body():

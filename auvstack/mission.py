@@ -16,7 +16,7 @@ import auvlcm
 import navlcm
 import numpy as np
 
-from auvstack import DEFAULT_GOAL_POSITION, auth, lcmio, messages, metrics
+from auvstack import DEFAULT_GOAL_POSITION, FIG3_START, auth, lcmio, messages, metrics
 from auvstack.cli import (
     OneLineArgumentParser,
     add_auth_argument,
@@ -27,13 +27,14 @@ from auvstack.cli import (
 from auvstack.rotations import attitude_error, euler_to_quat
 
 PROG = "mission"
-FIG3_START = "-5,-5,6,-1.5707963,1.5707963,-1.5707963"
+FIG3_START_TEXT = ",".join(f"{v:.7f}" for v in FIG3_START)
 
 
 def main(argv=None) -> int:
     p = OneLineArgumentParser(prog=PROG, description=__doc__)
     add_lcm_arguments(p)
-    p.add_argument("--start", default=FIG3_START, help="x,y,z,roll,pitch,yaw (m, rad)")
+    p.add_argument("--start", default=FIG3_START_TEXT,
+                   help="x,y,z,roll,pitch,yaw (m, rad); default the paper's Fig. 3 start")
     p.add_argument("--duration", type=float, default=40.0, help="mission length, s")
     p.add_argument("--seed", type=int, default=1, help="the sensors' noise seed (SIM_RESET)")
     add_auth_argument(p)

@@ -4,7 +4,7 @@
 
 With ``--power`` a live power monitor listens while the log plays, and its final
 energy is printed beside the offline report of the same log
-(``python -m power_monitor --log LOG``): the two agree to 1e-6.
+(``python -m power_monitor report LOG``): the two agree to 1e-6.
 """
 
 from __future__ import annotations
@@ -29,9 +29,10 @@ def play(log: str, url: str, speed: float) -> int:
 
 def main(argv=None) -> int:
     p = OneLineArgumentParser(prog=PROG, description=__doc__)
-    p.add_argument("log")
+    p.add_argument("log", help="an LCM log file to play back")
     add_lcm_arguments(p)
-    p.add_argument("--speed", type=float, default=1.0)
+    p.add_argument("--speed", type=float, default=1.0,
+                   help="playback speed, 1 = as recorded (lcm-logplayer's -s)")
     p.add_argument("--power", action="store_true", help="replay into a live power monitor")
     args = p.parse_args(argv)
 

@@ -22,8 +22,11 @@ def main(argv=None) -> int:
     add_lcm_arguments(p)
     p.add_argument("--controller", default="pid",
                    help="pid, tqc-hp, tqc-ea, or PATH (.safetensors policy or .yaml PID gains)")
-    p.add_argument("--clock", choices=["wall", "sim"], default="wall")
-    p.add_argument("--nav", choices=["ground-truth", "dead-reckoning"], default="ground-truth")
+    p.add_argument("--clock", choices=["wall", "sim"], default="wall",
+                   help="wall: own 20 Hz timer (hardware, run-sim); sim: one step per SIM_TICK")
+    p.add_argument("--nav", choices=["ground-truth", "dead-reckoning"], default="ground-truth",
+                   help="ground-truth: SIM_STATE (simulation only); dead-reckoning: DVL + IMU "
+                        "+ depth, as on the vehicle")
     p.add_argument("--vehicle", default="mola", help="mola, bluerov2_heavy or PATH.yaml")
     p.add_argument("--stale-timeout", type=float, default=0.5,
                    help="seconds after which navigation data is stale (default 0.5)")

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from auvstack import RUNS_DIR
+from auvstack import EPISODE_STEPS, RUNS_DIR
 from auvstack.cli import OneLineArgumentParser, run_main
 from auvstack.vehicle import load_vehicle
 from controller_node.controllers import MODELS_DIR, load_controller
@@ -41,7 +41,7 @@ ROWS = [("rmse_x", "x-axis RMSE (m)"), ("rmse_y", "y-axis RMSE (m)"), ("rmse_z",
         ("mean_power_w", "average power (W)")]
 
 
-def run_controllers(names, vehicle, params_factory=None, steps=800):
+def run_controllers(names, vehicle, params_factory=None, steps=EPISODE_STEPS):
     grid = paper_grid()
     power = PowerModel(vehicle.supply_voltage)
     out = {}
@@ -181,12 +181,13 @@ def training_curves(out: Path) -> None:
 
 def main(argv=None) -> int:
     p = OneLineArgumentParser(prog="evaluation", description=__doc__)
-    p.add_argument("--controllers", default="pid,tqc-hp,tqc-ea")
+    p.add_argument("--controllers", default="pid,tqc-hp,tqc-ea",
+                   help="comma-separated: pid, tqc-hp, tqc-ea or policy / gains paths")
     p.add_argument("--out", default=str(RUNS_EVAL),
                    help=f"output folder (default {RUNS_EVAL}; `make ship-results` copies it "
                         "into results/)")
     p.add_argument("--robustness", action="store_true", help="also the robustness table")
-    p.add_argument("--no-figures", action="store_true")
+    p.add_argument("--no-figures", action="store_true", help="tables only, no figures")
     args = p.parse_args(argv)
 
     def body():

@@ -10,8 +10,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from auvstack import CONTROL_PERIOD_S
+from auvstack import CONTROL_PERIOD_S, EPISODE_STEPS
 from auvstack.rotations import euler_to_quat
+from auvstack.t200 import PWM_MAX, PWM_MIN
 from auvstack.vehicle import Vehicle, due
 from controller_node import task
 from controller_node.navigation import DeadReckoning
@@ -19,7 +20,7 @@ from evaluation.rollout import Trajectories
 from sim_node import core, sensors
 
 
-def rollout_dead_reckoning(controller, starts, vehicle: Vehicle, steps: int = 800,
+def rollout_dead_reckoning(controller, starts, vehicle: Vehicle, steps: int = EPISODE_STEPS,
                            seed: int = 0, noise: bool = True,
                            goal=(0.0, 0.0, 4.0)) -> Trajectories:
     n = len(starts)
@@ -53,7 +54,7 @@ def rollout_dead_reckoning(controller, starts, vehicle: Vehicle, steps: int = 80
         nav.predict(int(round(k * CONTROL_PERIOD_S * 1e6)), fresh)
         nav_log[k] = nav.position
         pwm = controller.act(nav.position, nav.quaternion, nav.nu, goal, task.GOAL_QUATERNION)
-        pwm = np.clip(np.round(pwm), 1100, 1900)
+        pwm = np.clip(np.round(pwm), PWM_MIN, PWM_MAX)
         pwm_log[k] = pwm
         state = core.step(state, pwm, params)
         pos[k + 1], quat[k + 1] = state.position, state.quaternion

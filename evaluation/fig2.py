@@ -24,6 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
+from auvstack import EPISODE_STEPS
 from auvstack.cli import OneLineArgumentParser, run_main
 from auvstack.errors import ConfigError
 from auvstack.vehicle import load_vehicle
@@ -102,7 +103,7 @@ def main(argv=None) -> int:
         for label, c in curves.items():
             m = metas[label]
             ctrl = load_controller(str(src[label]["policy.safetensors"]), vehicle)
-            s = evaluate(rollout(ctrl, grid, vehicle, None, 800), power).summary()
+            s = evaluate(rollout(ctrl, grid, vehicle, None, EPISODE_STEPS), power).summary()
             rmse_p = float(np.sqrt(s["rmse_x"][0] ** 2 + s["rmse_y"][0] ** 2
                                    + s["rmse_z"][0] ** 2))
             rows.append(

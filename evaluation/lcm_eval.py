@@ -22,7 +22,7 @@ from pathlib import Path
 import auvlcm
 import numpy as np
 
-from auvstack import RUNS_DIR, metrics
+from auvstack import EPISODE_STEPS, RUNS_DIR, metrics
 from auvstack.cli import OneLineArgumentParser, run_main
 from auvstack.recorder import start_recorder
 from auvstack.vehicle import load_vehicle
@@ -44,7 +44,7 @@ def subset(n: int) -> np.ndarray:
     return np.array(sorted(idx))[: max(n, 1) + 1]
 
 
-def lcm_metrics(bus: Bus, start, steps: int = 800):
+def lcm_metrics(bus: Bus, start, steps: int = EPISODE_STEPS):
     states = run_lockstep_episode(bus, start, steps)
     p = np.array([[s.pose.position.x, s.pose.position.y, s.pose.position.z] for s in states])
     q = np.array([[s.pose.orientation.x, s.pose.orientation.y, s.pose.orientation.z,
@@ -104,7 +104,8 @@ def run_controller(name: str, starts: np.ndarray, log_dir: Path) -> dict:
 def main(argv=None) -> int:
     p = OneLineArgumentParser(prog="evaluation.lcm_eval", description=__doc__)
     p.add_argument("--controllers", default=None, help="default: pid and the shipped policies")
-    p.add_argument("--episodes", type=int, default=27)
+    p.add_argument("--episodes", type=int, default=27,
+                   help="grid episodes spread over the grid, the Fig. 3 one included (27)")
     p.add_argument("--all", action="store_true", help="all 729 episodes")
     p.add_argument("--out", default=str(RUNS_DIR / "eval"),
                    help="output folder (default runs/eval)")
@@ -135,7 +136,7 @@ def main(argv=None) -> int:
                     if abs(a - b) > TOLERANCE and os.environ.get("EVAL_LCM_DEBUG"):
                         print(f"  episode {idx[i]} {f}: LCM {a:.9g} in-process {b:.9g}")
             worst_all = max(worst_all, worst)
-            sps = len(starts) * 800 / res["wall_s"]
+            sps = len(starts) * EPISODE_STEPS / res["wall_s"]
             report[name] = {"episodes": int(len(starts)), "max_abs_difference": worst,
                             "steps_per_second": round(sps, 1), "log": res["log"]}
             print(f"{name}: {len(starts)} episodes over LCM, {sps:.0f} lockstep steps/s, "

@@ -11,16 +11,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from auvstack import CONTROL_PERIOD_S, DEFAULT_GOAL_POSITION, metrics
+from auvstack import CONTROL_PERIOD_S, DEFAULT_GOAL_POSITION, EPISODE_STEPS, FIG3_START, metrics
 from auvstack.rotations import euler_to_quat
 from auvstack.t200 import PWM_MAX, PWM_MIN, PWM_STOP
 from auvstack.vehicle import Vehicle, load_vehicle
 from controller_node import task
 from power_monitor.model import PowerModel
 from sim_node import core
-
-EPISODE_STEPS = 800
-FIG3_START = (-5.0, -5.0, 6.0, -np.pi / 2, np.pi / 2, -np.pi / 2)
 
 
 def paper_grid() -> np.ndarray:

@@ -17,12 +17,10 @@ import gymnasium as gym
 import numpy as np
 from stable_baselines3.common.vec_env import VecEnv
 
-from auvstack import CONTROL_PERIOD_S, DEFAULT_GOAL_POSITION
+from auvstack import CONTROL_PERIOD_S, DEFAULT_GOAL_POSITION, EPISODE_STEPS
 from auvstack.vehicle import Vehicle, load_vehicle, rigid_body_mass_matrix
 from controller_node import task
 from sim_node import core
-
-EPISODE_STEPS = 800
 
 
 @dataclass

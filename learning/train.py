@@ -361,9 +361,7 @@ def run_start_record(run_dir: Path) -> tuple[str, dict]:
 
 
 def train(cfg: dict, out: Path, resume: bool = False) -> Path:
-    from sb3_contrib import TQC
-    from stable_baselines3 import SAC, TD3
-
+    """Train (or with ``resume`` continue) the run of ``cfg`` into ``out``; returns ``out``."""
     commit = git_commit()  # the code this run trains with, not the checkout at its end
     out.mkdir(parents=True, exist_ok=True)
     env_cfg = EnvConfig(**cfg["env"])
@@ -392,8 +390,7 @@ def train(cfg: dict, out: Path, resume: bool = False) -> Path:
         import torch
 
         torch.set_num_threads(max(1, cfg["torch_threads"]))  # as make_model does
-        cls = {"tqc": TQC, "sac": SAC, "td3": TD3}[cfg["algo"]]
-        model = cls.load(ckpt, env=env, device="cpu")
+        model = algorithm(cfg["algo"]).load(ckpt, env=env, device="cpu")
         model.load_replay_buffer(out / "replay_buffer.pkl")
         ckpt_info = json.loads((out / "checkpoint.json").read_text())
         start = int(ckpt_info["env_steps"])
@@ -483,14 +480,18 @@ def _progress_until(run_dir: Path, steps: int) -> str:
                        if i == 0 or int(line.split(",")[0]) <= steps)
 
 
-def export_checkpoint(cfg: dict, run_dir: Path) -> None:
-    """Export a run's latest checkpoint as if training had stopped there (meta.json +
-    policy.safetensors), e.g. when the wall-time budget ends before total_env_steps."""
+def algorithm(name: str):
+    """The SB3 class of a config's ``algo`` (tqc, sac or td3)."""
     from sb3_contrib import TQC
     from stable_baselines3 import SAC, TD3
 
-    cls = {"tqc": TQC, "sac": SAC, "td3": TD3}[cfg["algo"]]
-    model = cls.load(run_dir / "checkpoint.zip", device="cpu")
+    return {"tqc": TQC, "sac": SAC, "td3": TD3}[name]
+
+
+def export_checkpoint(cfg: dict, run_dir: Path) -> None:
+    """Export a run's latest checkpoint as if training had stopped there (meta.json +
+    policy.safetensors), e.g. when the wall-time budget ends before total_env_steps."""
+    model = algorithm(cfg["algo"]).load(run_dir / "checkpoint.zip", device="cpu")
     normalizer = None
     if cfg.get("normalize_observations"):
         from stable_baselines3.common.vec_env import VecNormalize
@@ -568,9 +569,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                         help="override a config value, e.g. --set seed=2 --set "
                              "env.domain_randomization=true (repeatable)")
-    parser.add_argument("--resume", action="store_true")
-    parser.add_argument("--total-steps", type=int, default=None)
-    parser.add_argument("--out", default=None)
+    parser.add_argument("--resume", action="store_true",
+                        help="continue the run in --out from its latest checkpoint")
+    parser.add_argument("--total-steps", type=int, default=None,
+                        help="env steps to train for (overrides total_env_steps)")
+    parser.add_argument("--out", default=None, help="the run folder (default runs/<name>)")
     parser.add_argument("--ship", action="store_true",
                         help="no training: ship the finished run into controller_node/models/")
     parser.add_argument("--ship-checkpoint", action="store_true",

@@ -1,7 +1,7 @@
 """python -m power_monitor: T200 power from PWM, live on LCM, from a log, or fit.
 
     python -m power_monitor [--voltage 16] [--mode polynomial|table]   live
-    python -m power_monitor --log FILE                                  energy report
+    python -m power_monitor report FILE [--json]                        energy report
     python -m power_monitor fit --voltage 16                            fit + report + PNG
 """
 
@@ -38,7 +38,9 @@ def do_fit(voltage: float, plot: bool = True) -> dict:
         import matplotlib.pyplot as plt
         import numpy as np
 
-        grid = np.arange(1100, 1901)
+        from auvstack.t200 import PWM_MAX, PWM_MIN
+
+        grid = np.arange(PWM_MIN, PWM_MAX + 1)
         fig, ax = plt.subplots(figsize=(7, 4))
         ax.plot(table.pwm_us, table.power_w, ".", label="measured (Blue Robotics 2019)")
         ax.plot(grid, pf.watts(grid), "-", label="4th-order fit per half")
@@ -58,17 +60,23 @@ def do_fit(voltage: float, plot: bool = True) -> dict:
 
 def main(argv=None) -> int:
     p = OneLineArgumentParser(prog=PROG, description=__doc__)
-    p.add_argument("command", nargs="?", choices=["fit"], help="fit: write the polynomial YAML")
+    p.add_argument("command", nargs="?", choices=["live", "fit", "report"], default="live",
+                   help="live (default): POWER for every THRUSTER_PWM on the bus; fit: write "
+                        "the polynomial YAML for --voltage; report LOG: the energy of an LCM log")
+    p.add_argument("log", nargs="?", default=None, help="report: the LCM log file")
     add_lcm_arguments(p)
-    p.add_argument("--voltage", type=float, default=16.0)
-    p.add_argument("--mode", choices=["polynomial", "table"], default="polynomial")
-    p.add_argument("--log", default=None, help="print the energy report of an LCM log file")
-    p.add_argument("--thrusters", type=int, default=8)
+    p.add_argument("--voltage", type=float, default=16.0,
+                   help="bus voltage of the T200 fit, 12-20 V (default 16)")
+    p.add_argument("--mode", choices=["polynomial", "table"], default="polynomial",
+                   help="the 4th-order fit (default) or the measured table, interpolated")
+    p.add_argument("--thrusters", type=int, default=8, help="thrusters per PWM message (8)")
     p.add_argument("--watchdog", type=float, default=0.5,
                    help="cap on one integration interval, s (the ESC watchdog)")
-    p.add_argument("--json", action="store_true", help="--log: print the report as JSON")
-    p.add_argument("--no-plot", action="store_true")
+    p.add_argument("--json", action="store_true", help="report: print the report as JSON")
+    p.add_argument("--no-plot", action="store_true", help="fit: skip the PNG of the fit")
     args = p.parse_args(argv)
+    if (args.command == "report") != (args.log is not None):
+        p.error("a log file goes with report, and only there: power_monitor report LOG")
 
     def body():
         from power_monitor.model import PowerModel
@@ -78,7 +86,7 @@ def main(argv=None) -> int:
             do_fit(args.voltage, plot=not args.no_plot)
             return 0
         monitor = PowerMonitor(PowerModel(args.voltage, args.mode), args.thrusters, args.watchdog)
-        if args.log:
+        if args.command == "report":
             report = process_log(args.log, monitor, args.prefix)
             if args.json:
                 print(json.dumps(report, indent=2))

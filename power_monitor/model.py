@@ -25,7 +25,15 @@ from scipy.optimize import nnls
 
 from auvstack.config import Checker, load_yaml
 from auvstack.errors import ConfigError
-from auvstack.t200 import T200Table, clamp_pwm, load_table, power_from_pwm_table
+from auvstack.t200 import (
+    PWM_MAX,
+    PWM_MIN,
+    PWM_STOP,
+    T200Table,
+    clamp_pwm,
+    load_table,
+    power_from_pwm_table,
+)
 
 FITS_DIR = Path(__file__).resolve().parent / "fits"
 DEGREE = 4
@@ -98,8 +106,8 @@ def load_fit(path: str | Path) -> PowerFit:
     c.keys(raw, "", {"model", "source", "voltage", "dead_band_us", "dead_band_treatment",
                      "scale_us", "forward_coefficients", "reverse_coefficients", "fit_report"})
     band = c.vector(raw["dead_band_us"], "dead_band_us", 2)
-    if not 1100 <= band[0] <= 1500 <= band[1] <= 1900:
-        c.fail("dead_band_us", "must bracket 1500 µs within 1100-1900")
+    if not PWM_MIN <= band[0] <= PWM_STOP <= band[1] <= PWM_MAX:
+        c.fail("dead_band_us", f"must bracket {PWM_STOP} µs within {PWM_MIN}-{PWM_MAX}")
     if c.number(raw["scale_us"], "scale_us", positive=True) != SCALE_US:
         c.fail("scale_us", f"this model uses {SCALE_US}")
     fwd = c.vector(raw["forward_coefficients"], "forward_coefficients", DEGREE)

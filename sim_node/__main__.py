@@ -33,8 +33,10 @@ def build_parser():
     p.add_argument("--clock", choices=["wall", "sim"], default=None,
                    help="sim = --lockstep, wall = real time (the default); named as "
                         "controller_node's --clock, so that one launch argument sets both")
-    p.add_argument("--noise", choices=["on", "off"], default="on")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--noise", choices=["on", "off"], default="on",
+                   help="sensor noise and bias from the vehicle file (default on)")
+    p.add_argument("--seed", type=int, default=0,
+                   help="the sensors' noise seed until a SIM_RESET brings its own (default 0)")
     p.add_argument("--watchdog", type=float, default=0.5,
                    help="wall clock: seconds without valid PWM before 1500 µs (default 0.5)")
     p.add_argument("--tick-timeout", type=float, default=0.1,

@@ -102,11 +102,24 @@ def start_lockstep_stack(procs: Procs, url: str, controller: str = "pid", noise:
 
 from evaluation.lcm_bus import Bus, run_lockstep_episode, sim_reset_msg  # noqa: E402,F401
 
+#: a test whose body calls one of these starts processes or trains: not a unit test
+_SLOW_CALLS = ("run_cli(", "subprocess.", "start_launcher(", ".main([", "fly(tmp_path",
+               "curve.table(")
+
 
 def pytest_collection_modifyitems(config, items):
     """Tests that start real processes (LCM nodes, the launcher, a CLI run) or train a
-    policy are marked, so that ``make test-fast`` runs the in-process unit tests alone."""
+    policy are marked ``processes``, so that ``make test-fast`` runs the in-process unit
+    tests alone: by their fixtures (``procs``, ``lcm_url``), a ``training`` mark, or a call
+    in their body that starts a process or a training."""
+    import inspect
+
     for item in items:
         fixtures = set(getattr(item, "fixturenames", ()))
-        if fixtures & {"procs", "lcm_url"} or item.get_closest_marker("training"):
+        try:
+            body = inspect.getsource(item.function)
+        except (OSError, TypeError):
+            body = ""
+        if (fixtures & {"procs", "lcm_url"} or item.get_closest_marker("training")
+                or any(call in body for call in _SLOW_CALLS)):
             item.add_marker(pytest.mark.processes)

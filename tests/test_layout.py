@@ -43,3 +43,55 @@ def test_controller_node_flies_pid_and_policies_without_the_labs_packages():
     r = run_cli("-c", RUNTIME)
     assert r.returncode == 0, r.stderr
     assert json.loads(r.stdout.strip().splitlines()[-1]) == []
+
+
+CLIS = ["sim_node.__main__", "controller_node.__main__", "power_monitor.__main__",
+        "mission_runner.__main__", "mission_runner.fly", "auvstack.launcher",
+        "auvstack.run_sim", "auvstack.mission", "auvstack.replay", "auvstack.recorder",
+        "auvstack.lcmtypes_tool", "foxglove_bridge.__main__", "foxglove_bridge.export",
+        "learning.train", "learning.tune", "learning.sweep", "learning.curve",
+        "evaluation.__main__", "evaluation.goals", "evaluation.lcm_eval", "evaluation.front",
+        "evaluation.ship_results", "evaluation.fig2"]
+
+
+def _parsers_of(module_name: str, monkeypatch) -> list:
+    """Every argparse parser a CLI's main() builds, caught when it parses --help."""
+    import argparse
+    import importlib
+
+    seen = []
+    real = argparse.ArgumentParser.parse_known_args  # parse_args goes through it too
+
+    def catch(self, args=None, namespace=None):
+        seen.append(self)
+        return real(self, args, namespace)
+
+    monkeypatch.setattr(argparse.ArgumentParser, "parse_known_args", catch)
+    module = importlib.import_module(module_name)
+    try:
+        module.main(["--help"])
+    except SystemExit:
+        pass
+    return seen
+
+
+def test_every_command_line_flag_has_help_text(monkeypatch, capsys):
+    missing = []
+    for name in CLIS:
+        parsers = _parsers_of(name, monkeypatch)
+        assert parsers, f"{name}: no parser seen"
+        for parser in parsers:
+            for action in parser._actions:
+                if action.help is None and action.dest != "help":
+                    missing.append(f"{name}: {'/'.join(action.option_strings) or action.dest}")
+    capsys.readouterr()
+    assert not missing, "flags without help: " + ", ".join(missing)
+
+
+def test_sim_node_help_prints_without_numba():
+    code = ("import sys; sys.modules['numba'] = None\n"
+            "from sim_node.__main__ import main\n"
+            "try:\n    main(['--help'])\nexcept SystemExit as e:\n    sys.exit(e.code)")
+    r = run_cli("-c", code)
+    assert r.returncode == 0, r.stderr
+    assert "--actuation-delay" in r.stdout and "--vehicle" in r.stdout

@@ -114,8 +114,11 @@ def test_any_bytes_are_decoded_or_rejected_never_raised(data):
 def test_cli_bad_voltage_and_missing_log_exit_2(tmp_path):
     r = run_cli("-m", "power_monitor", "--voltage", "17")
     assert r.returncode == 2 and "17" in r.stderr and len(r.stderr.strip().splitlines()) == 1
-    r = run_cli("-m", "power_monitor", "--log", str(tmp_path / "missing.lcmlog"))
+    r = run_cli("-m", "power_monitor", "report", str(tmp_path / "missing.lcmlog"))
     assert r.returncode == 2 and "missing.lcmlog" in r.stderr
+    for args in (["report"], ["fit", "some.lcmlog"]):
+        r = run_cli("-m", "power_monitor", *args)
+        assert r.returncode == 2 and "report LOG" in r.stderr
 
 
 def test_offline_report_equals_replay_into_a_live_monitor(procs, lcm_url, tmp_path):
@@ -145,7 +148,7 @@ def test_offline_report_equals_replay_into_a_live_monitor(procs, lcm_url, tmp_pa
         bus.spin(0.002)
     time.sleep(1.0)  # more than the logger's 100 ms flush interval
     stop_recorder(logger)
-    offline = json.loads(run_cli("-m", "power_monitor", "--log", str(log), "--json").stdout)
+    offline = json.loads(run_cli("-m", "power_monitor", "report", str(log), "--json").stdout)
     import lcm
 
     recorded = sum(1 for e in lcm.EventLog(str(log), "r") if e.channel == "MOLA.THRUSTER_PWM")
