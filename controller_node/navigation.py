@@ -47,6 +47,15 @@ class DeadReckoning:
         self.v_dvl = np.zeros((n, 3))
         self._depth_fix: np.ndarray | None = None
 
+    def restart_clock(self) -> None:
+        """Forget the time of the last prediction: after a gap in the data, the next
+        prediction starts the integration again instead of spanning the gap."""
+        self.last_time_us = None
+
+    def estimate(self, i: int = 0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Copies of vehicle ``i``'s position (NED), attitude and body twist."""
+        return self.position[i].copy(), self.quaternion[i].copy(), self.nu[i].copy()
+
     def on_imu(self, quaternion, omega, specific_force) -> None:
         self.quaternion = np.atleast_2d(np.asarray(quaternion, dtype=float))
         self.omega = np.atleast_2d(np.asarray(omega, dtype=float))

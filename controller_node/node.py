@@ -260,7 +260,7 @@ class ControllerNode:
             return (self.truth, *ok)
         self.dr.predict(now_us, self.dvl_fresh)
         self.dvl_fresh = False
-        return ((self.dr.position[0].copy(), self.dr.quaternion[0].copy(), self.dr.nu[0]), *ok)
+        return (self.dr.estimate(), *ok)
 
     def control_step(self, stamp_us: int, t_start: float) -> None:
         now_us = stamp_us
@@ -269,7 +269,7 @@ class ControllerNode:
             pwm = np.full(self.n, float(PWM_STOP))
             self.controller.reset(1)  # no integrator windup while stopped
             if state is NodeState.NO_DATA:
-                self.dr.last_time_us = None  # restart the integration when data arrives
+                self.dr.restart_clock()  # restart the integration when data arrives
         else:
             p, q, nu = nav
             pwm = self.controller.act(p[None], q[None], nu[None], self.goal_position,

@@ -13,15 +13,17 @@ import csv
 import json
 import sys
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from auvstack import EPISODE_STEPS, RUNS_DIR
 from auvstack.cli import OneLineArgumentParser, run_main
+from auvstack.metrics import EpisodeMetrics
 from auvstack.vehicle import load_vehicle
 from controller_node.controllers import MODELS_DIR, load_controller
-from evaluation.rollout import evaluate, fig3_index, paper_grid, rollout
+from evaluation.rollout import Trajectories, evaluate, fig3_index, paper_grid, rollout
 from power_monitor.model import PowerModel
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -41,7 +43,18 @@ ROWS = [("rmse_x", "x-axis RMSE (m)"), ("rmse_y", "y-axis RMSE (m)"), ("rmse_z",
         ("mean_power_w", "average power (W)")]
 
 
-def run_controllers(names, vehicle, params_factory=None, steps=EPISODE_STEPS):
+@dataclass
+class ControllerRun:
+    """One controller's flight of the 729 grid."""
+
+    trajectories: Trajectories
+    metrics: EpisodeMetrics
+    wall_s: float
+
+
+def run_controllers(names, vehicle, params_factory=None, steps=EPISODE_STEPS
+                    ) -> dict[str, ControllerRun]:
+    """Every controller of ``names`` over the 729 grid, by its label (PID, TQC-HP, ...)."""
     grid = paper_grid()
     power = PowerModel(vehicle.supply_voltage)
     out = {}
@@ -51,7 +64,7 @@ def run_controllers(names, vehicle, params_factory=None, steps=EPISODE_STEPS):
         t0 = time.perf_counter()
         traj = rollout(ctrl, grid, vehicle, params, steps)
         wall = time.perf_counter() - t0
-        out[LABELS.get(name, name)] = (traj, evaluate(traj, power), wall)
+        out[LABELS.get(name, name)] = ControllerRun(traj, evaluate(traj, power), wall)
     return out
 
 
@@ -66,19 +79,19 @@ def table2(results) -> str:
              " | ".join(f"{n} (paper)" for n in names if n in PAPER) + " |",
              "|---" * (1 + len(names) + sum(n in PAPER for n in names)) + "|"]
     for key, label in ROWS:
-        ours = [fmt(results[n][1].summary()[key]) for n in names]
+        ours = [fmt(results[n].metrics.summary()[key]) for n in names]
         paper = []
         for n in names:
             if n in PAPER:
                 paper.append(fmt(PAPER[n][key]) if key in PAPER[n] else
                              f"{PAPER_POWER_VS_PID[n]} vs PID")
         lines.append(f"| {label} | " + " | ".join(ours) + " | " + " | ".join(paper) + " |")
-    settled = [f"{results[n][1].summary()['settled']}/729" for n in names]
+    settled = [f"{results[n].metrics.summary()['settled']}/729" for n in names]
     lines.append("| settled episodes | " + " | ".join(settled) + " | " +
                  " | ".join("–" for n in names if n in PAPER) + " |")
     if "PID" in results:
-        pid_p = results["PID"][1].summary()["mean_power_w"][0]
-        rel = [f"{100 * (results[n][1].summary()['mean_power_w'][0] / pid_p - 1):+.0f} %"
+        pid_p = results["PID"].metrics.summary()["mean_power_w"][0]
+        rel = [f"{100 * (results[n].metrics.summary()['mean_power_w'][0] / pid_p - 1):+.0f} %"
                for n in names]
         lines.append("| power vs PID | " + " | ".join(rel) + " | " +
                      " | ".join(PAPER_POWER_VS_PID[n] for n in names if n in PAPER) + " |")
@@ -89,9 +102,10 @@ def write_csv(results, path: Path):
     grid = paper_grid()
     with path.open("w", newline="") as f:
         w = csv.writer(f)
-        fields = list(next(iter(results.values()))[1].FIELDS)
+        fields = list(EpisodeMetrics.FIELDS)
         w.writerow(["controller", "episode", "x0", "y0", "z0", "roll0", "pitch0", "yaw0", *fields])
-        for name, (_, m, _) in results.items():
+        for name, run in results.items():
+            m = run.metrics
             for i, row in enumerate(m.rows()):
                 w.writerow([name, i, *[f"{v:.6g}" for v in grid[i]],
                             *[f"{row[k]:.9g}" for k in fields]])
@@ -106,7 +120,8 @@ def figures(results, out: Path):
     i = fig3_index()
     t = np.arange(801) * 0.05
     fig, axes = plt.subplots(4, 1, figsize=(7, 8), sharex=True)
-    for name, (traj, _, _) in results.items():
+    for name, run in results.items():
+        traj = run.trajectories
         p = traj.position[:, i]
         th = np.linalg.norm(traj.att_err[:, i], axis=-1)
         for ax, series, lab in zip(axes, [p[:, 0], p[:, 1], p[:, 2], th],
@@ -123,7 +138,8 @@ def figures(results, out: Path):
 
     fig = plt.figure(figsize=(6, 5))
     ax = fig.add_subplot(projection="3d")
-    for name, (traj, _, _) in results.items():
+    for name, run in results.items():
+        traj = run.trajectories
         p = traj.position[:, i]
         ax.plot(p[:, 0], p[:, 1], p[:, 2], label=name)
     ax.scatter([0], [0], [4], marker="*", s=120, color="k", label="goal")
@@ -139,8 +155,8 @@ def figures(results, out: Path):
 
     fig, ax = plt.subplots(figsize=(5, 4))
     names = list(results)
-    means = [results[n][1].summary()["mean_power_w"][0] for n in names]
-    stds = [results[n][1].summary()["mean_power_w"][1] for n in names]
+    means = [results[n].metrics.summary()["mean_power_w"][0] for n in names]
+    stds = [results[n].metrics.summary()["mean_power_w"][1] for n in names]
     ax.bar(names, means, yerr=stds, capsize=6, color=["C0", "C1", "C2"][:len(names)])
     ax.set_ylabel("average electrical power (W)")
     ax.set_title("Fig. 5: average power over 729 episodes (± std)")
@@ -199,7 +215,7 @@ def main(argv=None) -> int:
         results = run_controllers(names, vehicle)
         wall = time.perf_counter() - t0
         table = table2(results)
-        timing = ", ".join(f"{n} {r[2]:.1f} s" for n, r in results.items())
+        timing = ", ".join(f"{n} {r.wall_s:.1f} s" for n, r in results.items())
         header = ("# Table II on our simulator (729 episodes, noise off, ground truth)\n\n"
                   "Command: `make eval` (python -m evaluation). Settling: ‖e_p‖ ≤ 0.25 m and "
                   "θ ≤ 0.15 rad from t_s to the end of the 40 s episode.\n\n")
@@ -207,7 +223,8 @@ def main(argv=None) -> int:
         write_csv(results, out / "episodes.csv")
         table_power = PowerModel(vehicle.supply_voltage, mode="table")
         lines = []
-        for n, (traj, m, _) in results.items():
+        for n, run in results.items():
+            traj, m = run.trajectories, run.metrics
             e_table = np.sum(table_power.watts(traj.pwm).sum(axis=-1), axis=0) * 0.05
             rel = (np.sum(m.energy_j) - np.sum(e_table)) / np.sum(e_table)
             lines.append(f"| {n} | {np.sum(m.energy_j) / 729:.0f} J | "
@@ -218,7 +235,7 @@ def main(argv=None) -> int:
             "# Energy per episode: 4th-order polynomial vs exact table interpolation\n\n"
             "Command: `make eval`. Same PWM traces (729 episodes each).\n\n" + energy_md)
         print(energy_md)
-        summary = {n: r[1].summary() for n, r in results.items()}
+        summary = {n: r.metrics.summary() for n, r in results.items()}
         summary["_wall_time_s"] = round(wall, 2)
         (out / "summary.json").write_text(json.dumps(summary, indent=2))
         print(table)

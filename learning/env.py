@@ -18,7 +18,7 @@ import numpy as np
 from stable_baselines3.common.vec_env import VecEnv
 
 from auvstack import CONTROL_PERIOD_S, DEFAULT_GOAL_POSITION, EPISODE_STEPS
-from auvstack.vehicle import Vehicle, load_vehicle, rigid_body_mass_matrix
+from auvstack.vehicle import Vehicle, load_vehicle
 from controller_node import task
 from sim_node import core
 
@@ -57,23 +57,20 @@ class EnvConfig:
 
 
 def _randomize(params: core.Params, vehicle: Vehicle, idx: np.ndarray, rng, spread: dict):
-    """Resample mass, buoyancy, damping and thruster strength of envs ``idx`` in place."""
+    """Resample mass, buoyancy, damping and thruster strength of envs ``idx`` in place:
+    ``core.make_params`` builds their parameters (the one place for M and M⁻¹)."""
     k = len(idx)
-    ms = 1 + rng.uniform(-spread["mass"], spread["mass"], k)
-    params.mass[idx] = vehicle.mass * ms
-    params.weight[idx] = vehicle.weight * ms
-    params.buoyancy[idx] = vehicle.buoyancy * (1 + rng.uniform(-spread["buoyancy"],
-                                                               spread["buoyancy"], k))
-    ds = 1 + rng.uniform(-spread["damping"], spread["damping"], k)
-    params.linear_damping[idx] = vehicle.linear_damping * ds[:, None]
-    params.quadratic_damping[idx] = vehicle.quadratic_damping * ds[:, None]
-    params.thrust_scale[idx] = 1 + rng.uniform(-spread["thrust"], spread["thrust"],
-                                               (k, vehicle.num_thrusters))
-    M_A = -np.diag(vehicle.added_mass)
-    for j, i in enumerate(idx):
-        M_rb = rigid_body_mass_matrix(vehicle.mass * ms[j], vehicle.r_g, vehicle.inertia_cg * ms[j])
-        params.M_inv[i] = np.linalg.inv(M_rb + M_A)
-        params.inertia_o[i] = M_rb[3:, 3:]
+
+    def scale(name, shape):
+        return 1 + rng.uniform(-spread[name], spread[name], shape)
+
+    ms, bs, ds = scale("mass", k), scale("buoyancy", k), scale("damping", k)
+    ts = scale("thrust", (k, vehicle.num_thrusters))
+    fresh = core.make_params(vehicle, k, mass_scale=ms, buoyancy_scale=bs, damping_scale=ds,
+                             thrust_scale=ts)
+    for name in ("M_inv", "inertia_o", "mass", "weight", "buoyancy", "linear_damping",
+                 "quadratic_damping", "thrust_scale"):
+        getattr(params, name)[idx] = getattr(fresh, name)
 
 
 class AUVBatch:
