@@ -25,13 +25,17 @@ else
 RUN =
 endif
 
-.PHONY: all venv run-sim run-mission eval-goals ship-results ship-gains ship-policy sweep mcap front test test-fast lcmtypes spy replay bench bench-sim bench-power lint fit-power \
-        bench-controller bench-auth tune-pid train-hp train-ea fig2 eval eval-lcm faults clean help
+.PHONY: all venv run-sim run-mission test test-fast eval eval-goals eval-lcm front ship-results \
+        tune-pid ship-gains train-hp train-ea ship-policy sweep fig2 mcap lcmtypes spy replay \
+        bench bench-sim bench-power bench-controller bench-auth lint fit-power faults clean help
 
 help:
-	@echo "targets: run-sim run-mission MISSION=... test lcmtypes spy replay LOG=... bench lint"
-	@echo "         fit-power tune-pid train-hp train-ea fig2 eval eval-goals eval-lcm ship-results"
-	@echo "         faults   (ISOLATE=1: private network namespace)"
+	@echo "run:      run-sim run-mission MISSION=...   (CONTROLLER=... VEHICLE=... ARGS=...)"
+	@echo "test:     test test-fast faults lint"
+	@echo "evaluate: eval eval-goals eval-lcm front ship-results"
+	@echo "lab:      tune-pid ship-gains train-hp train-ea ship-policy POLICY=hp sweep SWEEP=... fig2"
+	@echo "tools:    spy replay LOG=... mcap LOG=... lcmtypes fit-power bench bench-*"
+	@echo "ISOLATE=1 runs a target in a private network namespace (root)"
 
 venv: $(STAMP)
 
