@@ -440,12 +440,7 @@ def train(cfg: dict, out: Path, resume: bool = False) -> Path:
     wall = prior_wall + time.time() - t0
     model.save(out / "final_model.zip")
     steps = int(model.num_timesteps)  # < total_env_steps when max_wall_time_s stopped it
-    meta = {
-        "name": cfg["name"], "algo": cfg["algo"], "config": cfg, "seed": cfg["seed"],
-        "vehicle": trained_vehicle(cfg),
-        "env_steps": steps, "gradient_steps": int(model._n_updates),
-        "wall_time_s": round(wall, 1), "git_commit": commit, **extra,
-    }
+    meta = run_meta(cfg, cfg, steps, int(model._n_updates), wall, commit, extra)
     if normalizer is not None:  # beside final_model.zip; NORMALIZER_FILE stays the checkpoint's
         normalizer.save(out / f"final_{NORMALIZER_FILE}")
     export(model, out / "policy.safetensors", meta, normalizer)
@@ -465,12 +460,18 @@ def _stopped_run_meta(cfg: dict, run_dir: Path, steps: int, gradient_steps: int,
     """meta.json of a run as if training had stopped at ``steps``: the run's commit and
     seeding record (RUN_START_FILE), its config with that step count."""
     commit, extra = run_start_record(run_dir)
-    return {
-        "name": cfg["name"], "algo": cfg["algo"], "config": {**cfg, "total_env_steps": steps},
-        "vehicle": trained_vehicle(cfg),
-        "seed": cfg["seed"], "env_steps": steps, "gradient_steps": gradient_steps,
-        "wall_time_s": round(wall_s, 1), "git_commit": commit, **extra,
-    }
+    return run_meta(cfg, {**cfg, "total_env_steps": steps}, steps, gradient_steps, wall_s,
+                    commit, extra)
+
+
+def run_meta(cfg: dict, config: dict, steps: int, gradient_steps: int, wall_s: float,
+             commit: str, extra: dict) -> dict:
+    """What a run's meta.json and its exported policy record (one place for both the
+    finished and the stopped run): ``config`` is the config as recorded."""
+    return {"name": cfg["name"], "algo": cfg["algo"], "config": config, "seed": cfg["seed"],
+            "vehicle": trained_vehicle(cfg), "env_steps": steps,
+            "gradient_steps": gradient_steps, "wall_time_s": round(wall_s, 1),
+            "git_commit": commit, **extra}
 
 
 def _progress_until(run_dir: Path, steps: int) -> str:
