@@ -1,7 +1,7 @@
 """Authenticated command channels: HMAC-SHA256 over each command, a per-sender counter.
 
 Off by default. With ``--auth-key FILE`` (or ``$MOLA_AUTH_KEY``) the commands that move
-the vehicle — ``GOAL``, ``SIM_RESET`` (a reset or position fix) and ``THRUSTER_PWM`` —
+the vehicle — ``GOAL``, ``SIM_RESET``, ``POSITION_FIX`` and ``THRUSTER_PWM`` —
 travel as their signed types (``auvlcm.signed_goal_t``, ``signed_sim_reset_t``,
 ``signed_thruster_pwm_t``: the same fields plus an ``auvlcm.auth_t``), with their own
 fingerprints, so that a receiver never confuses the two. A receiver with the key takes
@@ -39,6 +39,7 @@ SIGNED_TYPES = {
     auvlcm.goal_t: auvlcm.signed_goal_t,
     auvlcm.sim_reset_t: auvlcm.signed_sim_reset_t,
     auvlcm.thruster_pwm_t: auvlcm.signed_thruster_pwm_t,
+    auvlcm.position_fix_t: auvlcm.signed_position_fix_t,
 }
 
 

@@ -50,6 +50,10 @@ def fill_twist(twist, nu) -> None:
     twist.angular.x, twist.angular.y, twist.angular.z = (float(v) for v in nu[3:6])
 
 
+def point_from_msg(point, what: str = "point") -> np.ndarray:
+    return _finite([point.x, point.y, point.z], what)
+
+
 def pose_from_msg(pose, what: str = "pose") -> tuple[np.ndarray, np.ndarray]:
     p = _finite([pose.position.x, pose.position.y, pose.position.z], f"{what}.position")
     o = pose.orientation

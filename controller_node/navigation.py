@@ -47,6 +47,11 @@ class DeadReckoning:
         self.v_dvl = np.zeros((n, 3))
         self._depth_fix: np.ndarray | None = None
 
+    def fix_position(self, position) -> None:
+        """A position fix (N, 3) NED: the estimate jumps there; velocity, attitude and the
+        integration clock stay."""
+        self.position = np.atleast_2d(np.asarray(position, dtype=float)).copy()
+
     def restart_clock(self) -> None:
         """Forget the time of the last prediction: after a gap in the data, the next
         prediction starts the integration again instead of spanning the gap."""

@@ -91,6 +91,7 @@ class ControllerNode:
         self.arrived: dict[str, int] = {}  # newest stamp per input, good or rejected
         self.bad: dict[str, str] = {}
         self.pending_tick: int | None = None  # sim clock: a tick waiting for its inputs
+        self.fixes = 0  # POSITION_FIX messages taken
         self.dr = DeadReckoning(vehicle.sensors.dvl["position"], vehicle.g,
                                 np.asarray(initial_fix, dtype=float)[None])
         self.dvl_fresh = False
@@ -112,6 +113,8 @@ class ControllerNode:
         auth.subscribe_command(subs, self.ch.GOAL, auvlcm.goal_t, self._on_goal, verifier)
         auth.subscribe_command(subs, self.ch.SIM_RESET, auvlcm.sim_reset_t, self._on_reset,
                                verifier)
+        auth.subscribe_command(subs, self.ch.POSITION_FIX, auvlcm.position_fix_t,
+                               self._on_position_fix, verifier)
         if clock == "sim":
             subs.subscribe(self.ch.SIM_TICK, auvlcm.sim_tick_t, self._on_tick)
 
@@ -191,6 +194,17 @@ class ControllerNode:
         # A tick of the old run may still be on its way: wait for step 0 of the new one.
         self.awaiting_first_tick = True
         self.last_tick_stamp = None
+        return None
+
+    def _on_position_fix(self, msg):
+        """Dead reckoning: the estimated position jumps to the fix (ground truth ignores it)."""
+        try:
+            p = messages.point_from_msg(msg.position, "position_fix.position")
+        except messages.BadMessage as err:
+            return str(err)
+        self.fixes += 1
+        if self.nav_mode == "dead-reckoning":
+            self.dr.fix_position(p[None])
         return None
 
     def _on_tick(self, msg):

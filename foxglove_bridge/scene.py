@@ -72,6 +72,7 @@ CHANNEL_TYPES = {
     "GOAL": auth.readable(auvlcm.goal_t), "THRUSTER_PWM": auth.readable(auvlcm.thruster_pwm_t),
     "THRUSTER_APPLIED": (auvlcm.thruster_pwm_t,), "POWER": (auvlcm.power_t,),
     "CONTROLLER_STATUS": (auvlcm.controller_status_t,),
+    "POSITION_FIX": auth.readable(auvlcm.position_fix_t),
 }
 
 _NUMBER = {"type": "number"}
@@ -321,6 +322,9 @@ class Translator:
                                 log_time=t_ns)
 
     def _on_sim_tick(self, msg, t_ns: int) -> None:
+        pass  # raw only
+
+    def _on_position_fix(self, msg, t_ns: int) -> None:
         pass  # raw only
 
     def _on_sim_reset(self, msg, t_ns: int) -> None:

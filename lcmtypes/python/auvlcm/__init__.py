@@ -14,3 +14,5 @@ from .auth_t import auth_t as auth_t
 from .signed_goal_t import signed_goal_t as signed_goal_t
 from .signed_sim_reset_t import signed_sim_reset_t as signed_sim_reset_t
 from .signed_thruster_pwm_t import signed_thruster_pwm_t as signed_thruster_pwm_t
+from .position_fix_t import position_fix_t as position_fix_t
+from .signed_position_fix_t import signed_position_fix_t as signed_position_fix_t
