@@ -9,6 +9,9 @@ import os
 from pathlib import Path
 
 PACKAGE_DIR = Path(__file__).resolve().parent
+#: The checkout this package runs from: where the launch files, the LCM type sources, the
+#: shipped results and the lab's configs live (the tools that work on a checkout).
+REPO_ROOT = PACKAGE_DIR.parent
 DATA_DIR = PACKAGE_DIR / "data"
 VEHICLES_DIR = PACKAGE_DIR / "vehicles"
 

@@ -37,7 +37,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from auvstack import RUNS_DIR, auth
+from auvstack import REPO_ROOT, RUNS_DIR, auth
 from auvstack.cli import OneLineArgumentParser, add_auth_argument, add_lcm_arguments, run_main
 from auvstack.config import Checker, load_yaml
 from auvstack.errors import ConfigError
@@ -45,7 +45,7 @@ from auvstack.lcmio import resolve_url, url_ttl
 from auvstack.recorder import recorder_command
 
 PROG = "launcher"
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = REPO_ROOT
 _ENTRY_KEYS = {"name", "command"}
 _ENTRY_OPTIONAL = {"lcm_args", "respawn", "start_delay", "exits"}
 

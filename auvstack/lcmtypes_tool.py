@@ -14,10 +14,11 @@ import sys
 import tempfile
 from pathlib import Path
 
+from auvstack import REPO_ROOT
 from auvstack.cli import OneLineArgumentParser, run_main
 from auvstack.errors import ConfigError
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = REPO_ROOT
 LCM_DIR = ROOT / "lcmtypes"
 PYTHON_OUT = LCM_DIR / "python"
 JAR_PATH = ROOT / "build" / "lcmtypes.jar"

@@ -6,9 +6,10 @@ import os
 import random
 import subprocess
 import sys
-from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
+from auvstack import REPO_ROOT
+
+ROOT = REPO_ROOT
 
 
 def private_url() -> str:

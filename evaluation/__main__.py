@@ -26,7 +26,6 @@ from controller_node.controllers import MODELS_DIR, load_controller
 from evaluation.rollout import Trajectories, evaluate, fig3_index, paper_grid, rollout
 from power_monitor.model import PowerModel
 
-ROOT = Path(__file__).resolve().parent.parent
 RUNS_EVAL = RUNS_DIR / "eval"
 LABELS = {"pid": "PID", "tqc-hp": "TQC-HP", "tqc-ea": "TQC-EA"}
 PAPER = {  # Boré et al., Table II (mean ± std over 729 episodes) and Fig. 5 (relative power)

@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from auvstack import EPISODE_STEPS
+from auvstack import EPISODE_STEPS, REPO_ROOT
 from auvstack.cli import OneLineArgumentParser, run_main
 from auvstack.errors import ConfigError
 from auvstack.vehicle import load_vehicle
@@ -32,7 +32,7 @@ from controller_node.controllers import load_controller
 from evaluation.rollout import evaluate, paper_grid, rollout
 from power_monitor.model import PowerModel
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = REPO_ROOT
 RESULTS = ROOT / "results"
 STORE = RESULTS / "fig2"
 RUN_FILES = ("progress.csv", "meta.json", "policy.safetensors")

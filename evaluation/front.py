@@ -15,7 +15,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from auvstack import RUNS_DIR
+from auvstack import REPO_ROOT, RUNS_DIR
 from auvstack.cli import OneLineArgumentParser, run_main
 from auvstack.errors import ConfigError
 from auvstack.vehicle import load_vehicle
@@ -24,7 +24,7 @@ from controller_node.pid import TUNED_GAINS, load_gains
 from evaluation.rollout import evaluate, paper_grid, rollout
 from power_monitor.model import PowerModel
 
-STIFF_GAINS = Path(__file__).resolve().parent.parent / "learning" / "config" / "pid_demo_hp.yaml"
+STIFF_GAINS = REPO_ROOT / "learning" / "config" / "pid_demo_hp.yaml"
 DEFAULT_SCALES = tuple(round(0.4 + 0.1 * i, 1) for i in range(9))
 FIVE = ("rmse_x", "rmse_y", "rmse_z", "rmse_theta", "settling_time_s")
 

@@ -22,7 +22,7 @@ from pathlib import Path
 import auvlcm
 import numpy as np
 
-from auvstack import EPISODE_STEPS, RUNS_DIR, metrics
+from auvstack import EPISODE_STEPS, REPO_ROOT, RUNS_DIR, metrics
 from auvstack.cli import OneLineArgumentParser, run_main
 from auvstack.recorder import start_recorder
 from auvstack.vehicle import load_vehicle
@@ -31,7 +31,7 @@ from controller_node.controllers import SHIPPED_POLICIES, load_controller
 from evaluation.lcm_bus import Bus, run_lockstep_episode
 from evaluation.rollout import evaluate, fig3_index, paper_grid, rollout
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = REPO_ROOT
 #: LCM and in-process runs are the same computation; floating-point noise only
 TOLERANCE = 1e-9
 FIELDS = ("rmse_x", "rmse_y", "rmse_z", "rmse_theta", "settling_time_s", "mean_power_w")

@@ -16,7 +16,7 @@ import shutil
 import sys
 from pathlib import Path
 
-from auvstack import RUNS_DIR
+from auvstack import REPO_ROOT, RUNS_DIR
 from auvstack.cli import OneLineArgumentParser, run_main
 from auvstack.errors import ConfigError
 
@@ -24,7 +24,7 @@ SHIPPED = ("table2.md", "episodes.csv", "summary.json", "energy_polynomial_vs_ta
            "robustness.md", "goals_table.md", "goals_episodes.csv", "eval_lcm.json",
            "front.md", "front.png", "fig3_episode.png", "fig4_trajectory3d.png",
            "fig5_power.png", "training_curves.png")
-RESULTS = Path(__file__).resolve().parent.parent / "results"
+RESULTS = REPO_ROOT / "results"
 
 
 def ship(source: Path, target: Path) -> list[Path]:

@@ -8,5 +8,6 @@ Training configs name repository files (demonstrator gains, ``init_from``) relat
 
 from pathlib import Path
 
-REPO_ROOT = Path(__file__).resolve().parent.parent
+from auvstack import REPO_ROOT  # noqa: F401  (the lab's configs name files relative to it)
+
 CONFIG_DIR = Path(__file__).resolve().parent / "config"

@@ -8,13 +8,13 @@ import signal
 import subprocess
 import sys
 import time
-from pathlib import Path
 
 import pytest
 
+from auvstack import REPO_ROOT
 from auvstack.recorder import start_recorder
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = REPO_ROOT
 PYTHON = sys.executable
 
 
