@@ -173,20 +173,66 @@ def _cross(ax, ay, az, bx, by, bz):
     return ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
 
 
+@nb.njit(cache=True, inline="always")
+def _rotation(qx, qy, qz, qw):
+    """R(q), Fossen 2021 eq. 2.72 (x, y, z, w storage), as its nine entries r_ij."""
+    return (1 - 2 * (qy * qy + qz * qz), 2 * (qx * qy - qz * qw), 2 * (qx * qz + qy * qw),
+            2 * (qx * qy + qz * qw), 1 - 2 * (qx * qx + qz * qz), 2 * (qy * qz - qx * qw),
+            2 * (qx * qz - qy * qw), 2 * (qy * qz + qx * qw), 1 - 2 * (qx * qx + qy * qy))
+
+
+@nb.njit(cache=True, inline="always")
+def _coriolis_rigid_body(m, gx, gy, gz, I_o, i, p, q, r, ur, vr, wr):
+    """C_RB(ν_r) ν_r, Fossen 2021 eq. 3.63, the linear-velocity-independent form:
+    [m ω×v_r + m ω×(ω×r_g); m r_g×(ω×v_r) + ω×(I_o ω)]."""
+    wvx, wvy, wvz = _cross(p, q, r, ur, vr, wr)
+    wgx, wgy, wgz = _cross(p, q, r, gx, gy, gz)
+    wwgx, wwgy, wwgz = _cross(p, q, r, wgx, wgy, wgz)
+    Iwx = I_o[i, 0, 0] * p + I_o[i, 0, 1] * q + I_o[i, 0, 2] * r
+    Iwy = I_o[i, 1, 0] * p + I_o[i, 1, 1] * q + I_o[i, 1, 2] * r
+    Iwz = I_o[i, 2, 0] * p + I_o[i, 2, 1] * q + I_o[i, 2, 2] * r
+    gwvx, gwvy, gwvz = _cross(gx, gy, gz, wvx, wvy, wvz)
+    wIwx, wIwy, wIwz = _cross(p, q, r, Iwx, Iwy, Iwz)
+    return (m * (wvx + wwgx), m * (wvy + wwgy), m * (wvz + wwgz),
+            m * gwvx + wIwx, m * gwvy + wIwy, m * gwvz + wIwz)
+
+
+@nb.njit(cache=True, inline="always")
+def _coriolis_added_mass(MA, i, p, q, r, ur, vr, wr):
+    """C_A(ν_r) ν_r, Fossen's m2c form (eq. 6.43) with M_A = -diag(added): with
+    a = M_A11 v_r and b = M_A22 ω, C_A ν_r = [ω × a; v_r × a + ω × b], as (t, s + k)."""
+    ax, ay, az = -MA[i, 0] * ur, -MA[i, 1] * vr, -MA[i, 2] * wr
+    bx, by, bz = -MA[i, 3] * p, -MA[i, 4] * q, -MA[i, 5] * r
+    t0, t1, t2 = _cross(p, q, r, ax, ay, az)
+    s0, s1, s2 = _cross(ur, vr, wr, ax, ay, az)
+    k0, k1, k2 = _cross(p, q, r, bx, by, bz)
+    return t0, t1, t2, s0 + k0, s1 + k1, s2 + k2
+
+
+@nb.njit(cache=True, inline="always")
+def _restoring(r20, r21, r22, Wi, Bi, gx, gy, gz, bx, by, bz):
+    """-g(q), Fossen 2021 eq. 4.6: weight f_g = Rᵀ [0, 0, W] at r_g and buoyancy
+    f_b = -Rᵀ [0, 0, B] at r_b, as forces and moments."""
+    fgx, fgy, fgz = r20 * Wi, r21 * Wi, r22 * Wi
+    fbx, fby, fbz = -r20 * Bi, -r21 * Bi, -r22 * Bi
+    mgx, mgy, mgz = _cross(gx, gy, gz, fgx, fgy, fgz)
+    mbx, mby, mbz = _cross(bx, by, bz, fbx, fby, fbz)
+    return fgx + fbx, fgy + fby, fgz + fbz, mgx + mbx, mgy + mby, mgz + mbz
+
+
+@nb.njit(cache=True, inline="always")
+def _damping(Dl, Dq, i, k, nu_k):
+    """-D(ν_r)ν_r for one axis k: diagonal linear plus quadratic (Fossen 2021 eqs.
+    6.57-6.60, Fossen's signs <= 0)."""
+    return (Dl[i, k] + Dq[i, k] * abs(nu_k)) * nu_k
+
+
 @nb.njit(cache=True)
 def _rhs(x, f_ss, i, M_inv, mass, r_g, I_o, MA, Dl, Dq, W, B, r_b, T, ts, tau_r, vc, out):
-    """ẋ of vehicle i (module docstring) into ``out``; ``x`` is that vehicle's state."""
+    """ẋ of vehicle i (module docstring, Fossen 2021 eq. 10.5) into ``out``; ``x`` is that
+    vehicle's state. Each force term is its own inline helper above."""
     qx, qy, qz, qw = x[3], x[4], x[5], x[6]
-    # R(q), Fossen eq. 2.72 (x, y, z, w storage)
-    r00 = 1 - 2 * (qy * qy + qz * qz)
-    r01 = 2 * (qx * qy - qz * qw)
-    r02 = 2 * (qx * qz + qy * qw)
-    r10 = 2 * (qx * qy + qz * qw)
-    r11 = 1 - 2 * (qx * qx + qz * qz)
-    r12 = 2 * (qy * qz - qx * qw)
-    r20 = 2 * (qx * qz - qy * qw)
-    r21 = 2 * (qy * qz + qx * qw)
-    r22 = 1 - 2 * (qx * qx + qy * qy)
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = _rotation(qx, qy, qz, qw)
     u, v, w, p, q, r = x[7], x[8], x[9], x[10], x[11], x[12]
     # Current in the body frame, ν_c = R^T v_c; relative velocity ν_r = ν - ν_c.
     cx = r00 * vc[i, 0] + r10 * vc[i, 1] + r20 * vc[i, 2]
@@ -201,49 +247,24 @@ def _rhs(x, f_ss, i, M_inv, mass, r_g, I_o, MA, Dl, Dq, W, B, r_b, T, ts, tau_r,
     out[4] = 0.5 * (qw * q + qz * p - qx * r)
     out[5] = 0.5 * (qw * r + qx * q - qy * p)
     out[6] = -0.5 * (qx * p + qy * q + qz * r)
-    m = mass[i]
     gx, gy, gz = r_g[i, 0], r_g[i, 1], r_g[i, 2]
-    # C_RB(ν_r) ν_r, eq. 3.63: [m ω×v_r + m ω×(ω×r_g); m r_g×(ω×v_r) + ω×(I_o ω)]
-    wvx, wvy, wvz = _cross(p, q, r, ur, vr, wr)
-    wgx, wgy, wgz = _cross(p, q, r, gx, gy, gz)
-    wwgx, wwgy, wwgz = _cross(p, q, r, wgx, wgy, wgz)
-    Iwx = I_o[i, 0, 0] * p + I_o[i, 0, 1] * q + I_o[i, 0, 2] * r
-    Iwy = I_o[i, 1, 0] * p + I_o[i, 1, 1] * q + I_o[i, 1, 2] * r
-    Iwz = I_o[i, 2, 0] * p + I_o[i, 2, 1] * q + I_o[i, 2, 2] * r
-    gwvx, gwvy, gwvz = _cross(gx, gy, gz, wvx, wvy, wvz)
-    wIwx, wIwy, wIwz = _cross(p, q, r, Iwx, Iwy, Iwz)
-    c0 = m * (wvx + wwgx)
-    c1 = m * (wvy + wwgy)
-    c2 = m * (wvz + wwgz)
-    c3 = m * gwvx + wIwx
-    c4 = m * gwvy + wIwy
-    c5 = m * gwvz + wIwz
-    # C_A(ν_r) ν_r, m2c form eq. 6.43 with M_A = -diag(added): a = M_A11 v_r, b = M_A22 ω;
-    # C_A ν_r = [ω × a; v_r × a + ω × b]
-    ax, ay, az = -MA[i, 0] * ur, -MA[i, 1] * vr, -MA[i, 2] * wr
-    bx, by, bz = -MA[i, 3] * p, -MA[i, 4] * q, -MA[i, 5] * r
-    t0, t1, t2 = _cross(p, q, r, ax, ay, az)
-    s0, s1, s2 = _cross(ur, vr, wr, ax, ay, az)
-    k0, k1, k2 = _cross(p, q, r, bx, by, bz)
-    c0 += t0
-    c1 += t1
-    c2 += t2
-    c3 += s0 + k0
-    c4 += s1 + k1
-    c5 += s2 + k2
-    # -g(q), eq. 4.6: f_g = R^T [0,0,W], f_b = -R^T [0,0,B]
-    fgx, fgy, fgz = r20 * W[i], r21 * W[i], r22 * W[i]
-    fbx, fby, fbz = -r20 * B[i], -r21 * B[i], -r22 * B[i]
-    mgx, mgy, mgz = _cross(gx, gy, gz, fgx, fgy, fgz)
-    mbx, mby, mbz = _cross(r_b[i, 0], r_b[i, 1], r_b[i, 2], fbx, fby, fbz)
-    # Damping D(ν_r)ν_r (diagonal linear + quadratic, Fossen's signs <= 0).
-    nr0, nr1, nr2, nr3, nr4, nr5 = ur, vr, wr, p, q, r
-    h0 = (fgx + fbx) + (Dl[i, 0] + Dq[i, 0] * abs(nr0)) * nr0 - c0
-    h1 = (fgy + fby) + (Dl[i, 1] + Dq[i, 1] * abs(nr1)) * nr1 - c1
-    h2 = (fgz + fbz) + (Dl[i, 2] + Dq[i, 2] * abs(nr2)) * nr2 - c2
-    h3 = (mgx + mbx) + (Dl[i, 3] + Dq[i, 3] * abs(nr3)) * nr3 - c3
-    h4 = (mgy + mby) + (Dl[i, 4] + Dq[i, 4] * abs(nr4)) * nr4 - c4
-    h5 = (mgz + mbz) + (Dl[i, 5] + Dq[i, 5] * abs(nr5)) * nr5 - c5
+    c0, c1, c2, c3, c4, c5 = _coriolis_rigid_body(mass[i], gx, gy, gz, I_o, i, p, q, r,
+                                                  ur, vr, wr)
+    a0, a1, a2, a3, a4, a5 = _coriolis_added_mass(MA, i, p, q, r, ur, vr, wr)
+    c0 += a0
+    c1 += a1
+    c2 += a2
+    c3 += a3
+    c4 += a4
+    c5 += a5
+    g0, g1, g2, g3, g4, g5 = _restoring(r20, r21, r22, W[i], B[i], gx, gy, gz,
+                                        r_b[i, 0], r_b[i, 1], r_b[i, 2])
+    h0 = g0 + _damping(Dl, Dq, i, 0, ur) - c0
+    h1 = g1 + _damping(Dl, Dq, i, 1, vr) - c1
+    h2 = g2 + _damping(Dl, Dq, i, 2, wr) - c2
+    h3 = g3 + _damping(Dl, Dq, i, 3, p) - c3
+    h4 = g4 + _damping(Dl, Dq, i, 4, q) - c4
+    h5 = g5 + _damping(Dl, Dq, i, 5, r) - c5
     # τ = T (s ⊙ f) and the rotor lag ḟ = (f_ss - f)/T_rotor
     nt = T.shape[1]
     inv_tau = 1.0 / tau_r[i]
