@@ -21,19 +21,22 @@ def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
 
 
+@nb.njit(cache=True, inline="always")
+def rotation_entries(qx, qy, qz, qw):
+    """R(q) of a unit quaternion as its nine entries r00, r01, ..., r22 (Fossen 2021,
+    eq. 2.72, x, y, z, w storage): the one place R(q) is written, compiled inline into
+    :func:`quat_to_rotmat` and into the simulator's kernel."""
+    return (1 - 2 * (qy * qy + qz * qz), 2 * (qx * qy - qz * qw), 2 * (qx * qz + qy * qw),
+            2 * (qx * qy + qz * qw), 1 - 2 * (qx * qx + qz * qz), 2 * (qy * qz - qx * qw),
+            2 * (qx * qz - qy * qw), 2 * (qy * qz + qx * qw), 1 - 2 * (qx * qx + qy * qy))
+
+
 @nb.njit(cache=True)
 def _rotmat_rows(q, out):
     for i in range(q.shape[0]):
-        x, y, z, w = q[i, 0], q[i, 1], q[i, 2], q[i, 3]
-        out[i, 0, 0] = 1 - 2 * (y * y + z * z)
-        out[i, 0, 1] = 2 * (x * y - z * w)
-        out[i, 0, 2] = 2 * (x * z + y * w)
-        out[i, 1, 0] = 2 * (x * y + z * w)
-        out[i, 1, 1] = 1 - 2 * (x * x + z * z)
-        out[i, 1, 2] = 2 * (y * z - x * w)
-        out[i, 2, 0] = 2 * (x * z - y * w)
-        out[i, 2, 1] = 2 * (y * z + x * w)
-        out[i, 2, 2] = 1 - 2 * (x * x + y * y)
+        (out[i, 0, 0], out[i, 0, 1], out[i, 0, 2], out[i, 1, 0], out[i, 1, 1], out[i, 1, 2],
+         out[i, 2, 0], out[i, 2, 1], out[i, 2, 2]) = rotation_entries(q[i, 0], q[i, 1],
+                                                                      q[i, 2], q[i, 3])
 
 
 def quat_to_rotmat(q: np.ndarray) -> np.ndarray:

@@ -40,6 +40,7 @@ import numba as nb
 import numpy as np
 
 from auvstack import CONTROL_PERIOD_S
+from auvstack.rotations import rotation_entries
 from auvstack.t200 import PWM_MAX, PWM_MIN, PWM_STOP, T200Table, load_table
 from auvstack.vehicle import Vehicle, rigid_body_mass_matrix
 
@@ -174,14 +175,6 @@ def _cross(ax, ay, az, bx, by, bz):
 
 
 @nb.njit(cache=True, inline="always")
-def _rotation(qx, qy, qz, qw):
-    """R(q), Fossen 2021 eq. 2.72 (x, y, z, w storage), as its nine entries r_ij."""
-    return (1 - 2 * (qy * qy + qz * qz), 2 * (qx * qy - qz * qw), 2 * (qx * qz + qy * qw),
-            2 * (qx * qy + qz * qw), 1 - 2 * (qx * qx + qz * qz), 2 * (qy * qz - qx * qw),
-            2 * (qx * qz - qy * qw), 2 * (qy * qz + qx * qw), 1 - 2 * (qx * qx + qy * qy))
-
-
-@nb.njit(cache=True, inline="always")
 def _coriolis_rigid_body(m, gx, gy, gz, I_o, i, p, q, r, ur, vr, wr):
     """C_RB(ν_r) ν_r, Fossen 2021 eq. 3.63, the linear-velocity-independent form:
     [m ω×v_r + m ω×(ω×r_g); m r_g×(ω×v_r) + ω×(I_o ω)]."""
@@ -230,9 +223,9 @@ def _damping(Dl, Dq, i, k, nu_k):
 @nb.njit(cache=True)
 def _rhs(x, f_ss, i, M_inv, mass, r_g, I_o, MA, Dl, Dq, W, B, r_b, T, ts, tau_r, vc, out):
     """ẋ of vehicle i (module docstring, Fossen 2021 eq. 10.5) into ``out``; ``x`` is that
-    vehicle's state. Each force term is its own inline helper above."""
+    vehicle's state. Each term is its own inline helper (R(q): ``rotation_entries``)."""
     qx, qy, qz, qw = x[3], x[4], x[5], x[6]
-    r00, r01, r02, r10, r11, r12, r20, r21, r22 = _rotation(qx, qy, qz, qw)
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation_entries(qx, qy, qz, qw)
     u, v, w, p, q, r = x[7], x[8], x[9], x[10], x[11], x[12]
     # Current in the body frame, ν_c = R^T v_c; relative velocity ν_r = ν - ν_c.
     cx = r00 * vc[i, 0] + r10 * vc[i, 1] + r20 * vc[i, 2]
