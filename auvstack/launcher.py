@@ -269,6 +269,33 @@ class Launcher:
         return 0
 
 
+def add_stack_arguments(parser) -> None:
+    """The flags of the front-ends that launch a simulated stack (run-sim, run-mission)."""
+    parser.add_argument("--controller", default="pid",
+                        help="pid (default), tqc-hp, tqc-ea, or a policy / gains path")
+    parser.add_argument("--vehicle", default="mola", help="mola, bluerov2_heavy or PATH.yaml")
+    parser.add_argument("--lcm-url", default=None, help="LCM URL (default: LCM's own)")
+    parser.add_argument("--prefix", default="MOLA", help="channel prefix (default MOLA)")
+    parser.add_argument("--foxglove", action="store_true",
+                        help="also serve the run to Foxglove on ws://localhost:8765")
+    add_auth_argument(parser)
+
+
+def launch_stack(launch_file: str, assignments: list[str], args) -> int:
+    """Start ``launch/<launch_file>`` with ``assignments`` (NAME:=VALUE) and the flags of
+    :func:`add_stack_arguments`, recording every channel; returns the launch's exit code."""
+    argv = [str(ROOT / "launch" / launch_file), *assignments,
+            f"controller:={args.controller}", f"vehicle:={args.vehicle}",
+            "--log", "--prefix", args.prefix]
+    if args.lcm_url:
+        argv += ["--lcm-url", args.lcm_url]
+    if args.auth_key:
+        argv += ["--auth-key", args.auth_key]
+    if args.foxglove:
+        argv.append("--foxglove")
+    return main(argv)
+
+
 def default_log_path(launch: LaunchFile, log_dir: Path) -> Path:
     stamp = time.strftime("%Y%m%d-%H%M%S")
     return log_dir / f"{Path(launch.path).stem}-{stamp}.lcmlog"
