@@ -109,13 +109,16 @@ def test_a_client_sees_every_topic_and_poses_that_match_sim_state(procs, lcm_url
     sub_state = client.subscribe("/sim_state")
     sub_tf = client.subscribe("/tf")
     time.sleep(0.5)
+    # what the bridge received from now on was sent after truth_bus subscribed (the
+    # bridge stamps each message with its arrival, time.time_ns())
+    since_ns = time.time_ns()
     states = run_lockstep_episode(bus, FIG3_START, 200)
     time.sleep(1.0)
     truth_bus.spin(1.0)
     truth = {(s.pose.position.x, s.pose.position.y, s.pose.position.z)
              for s in truth_bus.decoded("MOLA.SIM_STATE", navlcm.odometry_light_t)}
     got = [(m["x"], m["y"], m["z"]) for m in (
-        json.loads(p) for _, p in client.messages.get(sub_state, []))]
+        json.loads(p) for t, p in client.messages.get(sub_state, []) if t > since_ns)]
     episode = {(s.pose.position.x, s.pose.position.y, s.pose.position.z) for s in states}
     # Every pose the client got is a SIM_STATE that was sent, value for value; a slow
     # client may miss some (the server drops the oldest of a full backlog), not many.
