@@ -25,11 +25,21 @@ def lcm_url() -> str:
 
 
 def fresh_lcm_url() -> str:
-    """A new random multicast group and port (ttl 0)."""
+    """A new random multicast group and a UDP port no other socket holds (ttl 0)."""
+    import socket
+
     group = f"239.255.{random.randint(1, 254)}.{random.randint(1, 254)}"
+    while True:
+        port = random.randint(20000, 60000)
+        with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+            try:
+                s.bind(("0.0.0.0", port))  # fails where any socket is bound (LCM's bind would)
+            except OSError:
+                continue
+        break
     # A large receive buffer: the test process may be descheduled while a lockstep run
     # publishes thousands of messages per second.
-    return f"udpm://{group}:{random.randint(20000, 60000)}?ttl=0&recv_buf_size=4194304"
+    return f"udpm://{group}:{port}?ttl=0&recv_buf_size=4194304"
 
 
 class Procs:

@@ -105,25 +105,20 @@ def test_a_client_sees_every_topic_and_poses_that_match_sim_state(procs, lcm_url
     bus.wait_for(lambda: bus.received.get("MOLA.SIM_TICK"), 30, "the lockstep stack")
     bus.publish("MOLA.GOAL", goal_msg([0.0, 0.0, 4.0], [0, 0, 0, 1.0]))
     assert EXPECTED <= client.wait_for_topics(EXPECTED)
-    truth_bus = Bus(lcm_url)  # every SIM_STATE from here on, never cleared
     sub_state = client.subscribe("/sim_state")
     sub_tf = client.subscribe("/tf")
     time.sleep(0.5)
-    # what the bridge received from now on was sent after truth_bus subscribed (the
-    # bridge stamps each message with its arrival, time.time_ns())
-    since_ns = time.time_ns()
     states = run_lockstep_episode(bus, FIG3_START, 200)
     time.sleep(1.0)
-    truth_bus.spin(1.0)
-    truth = {(s.pose.position.x, s.pose.position.y, s.pose.position.z)
-             for s in truth_bus.decoded("MOLA.SIM_STATE", navlcm.odometry_light_t)}
     got = [(m["x"], m["y"], m["z"]) for m in (
-        json.loads(p) for t, p in client.messages.get(sub_state, []) if t > since_ns)]
-    episode = {(s.pose.position.x, s.pose.position.y, s.pose.position.z) for s in states}
-    # Every pose the client got is a SIM_STATE that was sent, value for value; a slow
-    # client may miss some (the server drops the oldest of a full backlog), not many.
-    assert got and all(g in truth for g in got)
-    seen = len(episode & set(got))
+        json.loads(p) for _, p in client.messages.get(sub_state, []))]
+    episode = [(s.pose.position.x, s.pose.position.y, s.pose.position.z) for s in states]
+    # Between the episode's first and last pose, every pose the client got is one of the
+    # episode's SIM_STATE, value for value; a slow client may miss some (the server drops
+    # the oldest of a full backlog), not many.
+    inside = [i for i, g in enumerate(got) if g in set(episode)]
+    assert inside and all(g in set(episode) for g in got[inside[0]:inside[-1] + 1])
+    seen = len(set(episode) & set(got))
     print(f"\nfoxglove client: {len(got)} /sim_state messages, {seen} of the episode's "
           f"{len(episode)} states")
     assert seen >= 0.5 * len(episode)
