@@ -76,8 +76,10 @@ def _mac(key: bytes, channel: str, msg) -> bytes:
 
 
 def _copy_fields(src, dst) -> None:
-    for name in src.__slots__:
-        setattr(dst, name, getattr(src, name))
+    """The fields ``dst`` has, from ``src`` (a command and its signed twin share them)."""
+    for name in dst.__slots__:
+        if name != "auth":
+            setattr(dst, name, getattr(src, name))
 
 
 @dataclass
@@ -128,8 +130,7 @@ class Verifier:
         self.last_counter[a.sender_id] = a.counter
         plain_type = next(k for k, v in SIGNED_TYPES.items() if v is type(signed))
         plain = plain_type()
-        for name in plain.__slots__:
-            setattr(plain, name, getattr(signed, name))
+        _copy_fields(signed, plain)
         return plain
 
 

@@ -55,7 +55,7 @@ def point_from_msg(point, what: str = "point") -> np.ndarray:
 
 
 def pose_from_msg(pose, what: str = "pose") -> tuple[np.ndarray, np.ndarray]:
-    p = _finite([pose.position.x, pose.position.y, pose.position.z], f"{what}.position")
+    p = point_from_msg(pose.position, f"{what}.position")
     o = pose.orientation
     q = _unit_quaternion([o.x, o.y, o.z, o.w], f"{what}.orientation")
     return p, q

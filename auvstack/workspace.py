@@ -51,14 +51,13 @@ class Workspace:
 
 def is_level(quaternion, tolerance_rad: float = LEVEL_TOLERANCE_RAD) -> bool:
     """True when the attitude's roll and pitch are both within ``tolerance_rad`` of 0."""
-    roll, pitch, _ = quat_to_euler(np.asarray(quaternion, dtype=float))
-    return bool(abs(roll) <= tolerance_rad and abs(pitch) <= tolerance_rad)
+    return level_refusal(quaternion, tolerance_rad) is None
 
 
 def level_refusal(quaternion, tolerance_rad: float = LEVEL_TOLERANCE_RAD) -> str | None:
     """Why a goal attitude is not level, or None."""
-    if is_level(quaternion, tolerance_rad):
-        return None
     roll, pitch, _ = quat_to_euler(np.asarray(quaternion, dtype=float))
+    if abs(roll) <= tolerance_rad and abs(pitch) <= tolerance_rad:
+        return None
     return (f"goal not level (roll {roll:.3f}, pitch {pitch:.3f} rad): this controller "
             f"was trained for level goals only")

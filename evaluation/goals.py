@@ -34,7 +34,7 @@ from auvstack.rotations import euler_to_quat, quat_multiply, quat_to_rotmat
 from auvstack.vehicle import load_vehicle
 from controller_node import task
 from controller_node.controllers import load_controller
-from evaluation.rollout import Trajectories, evaluate, paper_grid, rollout_poses
+from evaluation.rollout import Trajectories, evaluate, paper_grid, rollout, rollout_poses
 from power_monitor.model import PowerModel
 
 GOALS_SEED = 7
@@ -185,8 +185,6 @@ def main(argv=None) -> int:
         vehicle = load_vehicle("mola")
         power = PowerModel(vehicle.supply_voltage)
         pairs = goal_pairs(args.seed)
-        grid = paper_grid()
-        grid_q = euler_to_quat(grid[:, 3], grid[:, 4], grid[:, 5])
         results, grid_summary, walls = {}, {}, []
         for name in names:
             label = LABELS.get(name, name)
@@ -194,8 +192,8 @@ def main(argv=None) -> int:
             results[label] = goal_frame_metrics(
                 fly(load_controller(name, vehicle), pairs, vehicle), pairs, power)
             walls.append(f"{label} {time.perf_counter() - t0:.1f} s")
-            grid_summary[label] = evaluate(rollout_poses(
-                load_controller(name, vehicle), grid[:, :3], grid_q, vehicle), power).summary()
+            grid_summary[label] = evaluate(rollout(
+                load_controller(name, vehicle), paper_grid(), vehicle), power).summary()
         text = table(results, grid_summary, pairs)
         header = ("# The goal protocol (1458 pairs, level goals at any heading)\n\n"
                   f"Command: `make eval-goals` (python -m evaluation.goals --seed {args.seed})."
