@@ -27,6 +27,22 @@ def paper_grid() -> np.ndarray:
     return np.array(list(itertools.product(xs, xs, zs, angles, angles, angles)))
 
 
+# The grid's position offsets from the goal × this, per vehicle: the BlueROV2 Heavy's
+# thrust is about half MOLA's (docs/vehicle.md), so its grid spans half the distances
+# (x, y ∈ {-2.5, 0, 2.5} m, z ∈ {3, 4, 5} m) and the same attitudes.
+GRID_SCALE = {"mola": 1.0, "bluerov2_heavy": 0.5}
+
+
+def vehicle_grid(vehicle: Vehicle | None = None) -> np.ndarray:
+    """The 729 grid scaled to the vehicle (``GRID_SCALE``, 1 for a vehicle not listed):
+    positions goal + scale × (paper grid − goal), attitudes the paper's."""
+    scale = GRID_SCALE.get(vehicle.name.lower(), 1.0) if vehicle is not None else 1.0
+    grid = paper_grid()
+    goal = np.asarray(DEFAULT_GOAL_POSITION)
+    grid[:, :3] = goal + scale * (grid[:, :3] - goal)
+    return grid
+
+
 VALIDATION_SEED = 2026  # its own generator: no training run draws from it
 
 

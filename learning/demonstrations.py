@@ -62,7 +62,7 @@ from auvstack.errors import ConfigError
 from auvstack.vehicle import load_vehicle
 from controller_node import task
 from controller_node.controllers import PIDController
-from controller_node.pid import TUNED_GAINS, load_gains
+from controller_node.pid import load_gains, tuned_gains_path
 from learning import REPO_ROOT as ROOT
 from learning.env import AUVBatch, EnvConfig
 
@@ -126,7 +126,7 @@ class DemoConfig:
     def demonstrator(self, vehicle) -> PIDController:
         """The PID this block demonstrates with (a fresh one: its integrators start at 0)."""
         return demonstrator(vehicle, self.demonstrator_twist_limit_scale,
-                            self.demonstrator_gains or TUNED_GAINS)
+                            self.demonstrator_gains)
 
     def weight(self, env_steps: int) -> float:
         """w(t) of part 3; 0 once the linear ramp ends."""
@@ -166,10 +166,10 @@ class Demonstrations:
 
 
 def demonstrator(vehicle, twist_limit_scale: float = 1.0,
-                 gains_path: str | Path = TUNED_GAINS) -> PIDController:
-    """The cascaded PID with the gains of ``gains_path`` (default the tuned ones), its
-    outer-loop output limit ν_max × ``twist_limit_scale``."""
-    controller = PIDController(vehicle, ROOT / gains_path)
+                 gains_path: str | Path | None = None) -> PIDController:
+    """The cascaded PID with the gains of ``gains_path`` (default the vehicle's tuned
+    ones), its outer-loop output limit ν_max × ``twist_limit_scale``."""
+    controller = PIDController(vehicle, ROOT / (gains_path or tuned_gains_path(vehicle.name)))
     controller.pid.gains = controller.pid.gains.with_twist_limit(twist_limit_scale)
     return controller
 

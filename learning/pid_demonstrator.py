@@ -1,20 +1,25 @@
 """Write the attitude-stiff PID that seeds TQC-HP, and compare it with the tuned PID.
 
-    python learning/pid_demonstrator.py [--out learning/config/pid_demo_hp.yaml]
+    python learning/pid_demonstrator.py [--vehicle mola|bluerov2_heavy] [--out FILE]
+        [--inner-angular F] [--inner-heave F]
 
 TQC-HP is seeded by cloning a PID (``learning.demonstrations``), and the clone
-starts a little behind its demonstrator (README, "Ablation"). Issue #6 asks TQC-HP to
-beat the tuned PID in RMSE z and θ, so its demonstrator should be better than the tuned
-PID there. The tuned gains (``config/pid_tuned.yaml``, ``make tune-pid``) minimise
+starts a little behind its demonstrator (docs/training.md). TQC-HP is to beat the tuned
+PID in RMSE z and θ, so its demonstrator should be better than the tuned PID there. The
+tuned gains (``controller_node/config/pid_<vehicle>.yaml``, ``make tune-pid``) minimise
 RMSE_x + RMSE_y + RMSE_z + RMSE_θ + 0.02 t_s; this variant keeps them and stiffens the
 attitude and heave loops of the cascade (``controller_node.pid``):
 
 - angular outer loop: kp × 1.5 and the commanded-rate limit ν_max × 1.5;
-- angular inner loop: kp and kd × 2;
-- heave (z) inner loop: kp and kd × 2.
+- angular inner loop: kp and kd × ``--inner-angular`` (MOLA: 2);
+- heave (z) inner loop: kp and kd × ``--inner-heave`` (MOLA: 2).
+
+On the BlueROV2 Heavy the MOLA factors make the inner loops chatter (635 W against the
+tuned PID's 85 W on its grid); its demonstrator keeps the angular inner loop and
+stiffens heave by 1.5 (``pid_demo_hp_bluerov2_heavy.yaml``).
 
 It is a demonstrator, not the baseline: Table II's PID stays the tuned one. Prints both
-on the 729 grid (in-process, the paper's metrics) and writes the gains file.
+on the vehicle's 729 grid (in-process, the paper's metrics) and writes the gains file.
 """
 
 from __future__ import annotations
@@ -27,10 +32,10 @@ from pathlib import Path
 import numpy as np
 
 from auvstack.vehicle import load_vehicle
-from controller_node.pid import TUNED_GAINS, PIDGains, load_gains, save_gains
+from auvstack import REPO_ROOT
+from controller_node.pid import PIDGains, load_gains, save_gains, tuned_gains_path
 from learning import CONFIG_DIR
 
-OUT = CONFIG_DIR / "pid_demo_hp.yaml"
 ANGULAR = slice(3, 6)
 HEAVE = 2
 OUTER_ANGULAR_KP = 1.5
@@ -39,7 +44,8 @@ INNER_ANGULAR_KP_KD = 2.0
 INNER_HEAVE_KP_KD = 2.0
 
 
-def stiff_gains(tuned: PIDGains) -> PIDGains:
+def stiff_gains(tuned: PIDGains, inner_angular: float = INNER_ANGULAR_KP_KD,
+                inner_heave: float = INNER_HEAVE_KP_KD) -> PIDGains:
     """The tuned gains with the multipliers of the module docstring."""
     def scaled(v: np.ndarray, factors: list) -> np.ndarray:
         v = v.copy()
@@ -50,35 +56,45 @@ def stiff_gains(tuned: PIDGains) -> PIDGains:
     outer = dataclasses.replace(
         tuned.outer, kp=scaled(tuned.outer.kp, [(ANGULAR, OUTER_ANGULAR_KP)]),
         output_limit=scaled(tuned.outer.output_limit, [(ANGULAR, OUTER_ANGULAR_RATE_LIMIT)]))
-    inner_factors = [(ANGULAR, INNER_ANGULAR_KP_KD), (HEAVE, INNER_HEAVE_KP_KD)]
+    inner_factors = [(ANGULAR, inner_angular), (HEAVE, inner_heave)]
     inner = dataclasses.replace(tuned.inner, kp=scaled(tuned.inner.kp, inner_factors),
                                 kd=scaled(tuned.inner.kd, inner_factors))
     return PIDGains(outer=outer, inner=inner)
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    p.add_argument("--out", default=str(OUT))
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--vehicle", default="mola", help="mola, bluerov2_heavy or PATH.yaml")
+    p.add_argument("--out", default=None,
+                   help="the gains file (default learning/config/pid_demo_hp[_<vehicle>].yaml)")
+    p.add_argument("--inner-angular", type=float, default=INNER_ANGULAR_KP_KD,
+                   help="angular inner-loop kp, kd factor")
+    p.add_argument("--inner-heave", type=float, default=INNER_HEAVE_KP_KD,
+                   help="heave inner-loop kp, kd factor")
     args = p.parse_args(argv)
     from pid_speed_limit import metric_cells  # the same table cells as its ν_max table
 
     from controller_node.controllers import PIDController
-    from evaluation.rollout import evaluate, paper_grid, rollout
+    from evaluation.rollout import evaluate, vehicle_grid, rollout
     from power_monitor.model import PowerModel
 
-    save_gains(stiff_gains(load_gains(TUNED_GAINS)), args.out, tuning={
-        "derived_from": "controller_node/config/pid_mola.yaml",
-        "by": "python learning/pid_demonstrator.py (angular outer kp x1.5, angular outer "
-              "output_limit x1.5, angular and heave inner kp, kd x2)",
-        "use": "demonstrator of TQC-HP (config/train_tqc_hp.yaml), not the baseline"})
-    vehicle = load_vehicle("mola")
+    vehicle = load_vehicle(args.vehicle)
+    tuned = tuned_gains_path(vehicle.name)
+    suffix = "" if vehicle.name.lower() == "mola" else f"_{vehicle.name.lower()}"
+    out = Path(args.out or CONFIG_DIR / f"pid_demo_hp{suffix}.yaml")
+    save_gains(stiff_gains(load_gains(tuned), args.inner_angular, args.inner_heave), out, tuning={
+        "derived_from": str(tuned.relative_to(REPO_ROOT)),
+        "by": f"python learning/pid_demonstrator.py --vehicle {args.vehicle} --inner-angular "
+              f"{args.inner_angular:g} --inner-heave {args.inner_heave:g} (angular outer kp "
+              f"and output_limit x1.5, inner kp and kd as given)",
+        "use": "demonstrator of TQC-HP, not the baseline"})
     power = PowerModel(vehicle.supply_voltage)
     print("| PID | settled | RMSE x | RMSE y | RMSE z | RMSE θ | t_s (s) | power (W) |")
     print("|---|---|---|---|---|---|---|---|")
-    for label, path in (("tuned", TUNED_GAINS), ("attitude-stiff", Path(args.out))):
-        s = evaluate(rollout(PIDController(vehicle, path), paper_grid(), vehicle),
-                     power).summary()
-        print(f"| {label} | {s['settled']}/729 | {metric_cells(s)} |")
+    grid = vehicle_grid(vehicle)
+    for label, path in (("tuned", tuned), ("attitude-stiff", out)):
+        s = evaluate(rollout(PIDController(vehicle, path), grid, vehicle), power).summary()
+        print(f"| {label} | {s['settled']}/{len(grid)} | {metric_cells(s)} |")
     return 0
 
 

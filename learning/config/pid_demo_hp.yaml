@@ -72,6 +72,6 @@ inner:
   - 30.0
 tuning:
   derived_from: controller_node/config/pid_mola.yaml
-  by: python learning/pid_demonstrator.py (angular outer kp x1.5, angular outer output_limit
-    x1.5, angular and heave inner kp, kd x2)
-  use: demonstrator of TQC-HP (config/train_tqc_hp.yaml), not the baseline
+  by: python learning/pid_demonstrator.py --vehicle mola --inner-angular 2 --inner-heave
+    2 (angular outer kp and output_limit x1.5, inner kp and kd as given)
+  use: demonstrator of TQC-HP, not the baseline
