@@ -33,7 +33,7 @@ help:
 	@echo "run:      run-sim run-mission MISSION=...   (CONTROLLER=... VEHICLE=... ARGS=...)"
 	@echo "test:     test test-fast faults lint"
 	@echo "evaluate: eval eval-goals eval-lcm front ship-results"
-	@echo "lab:      tune-pid ship-gains train-hp train-ea ship-policy POLICY=hp sweep SWEEP=... fig2"
+	@echo "lab:      tune-pid ship-gains train-hp train-ea ship-policy POLICY=hp [VEHICLE=...] sweep SWEEP=... fig2"
 	@echo "tools:    spy replay LOG=... mcap LOG=... lcmtypes fit-power bench bench-*"
 	@echo "ISOLATE=1 runs a target in a private network namespace (root)"
 
@@ -101,11 +101,14 @@ tune-pid: $(STAMP)
 ship-gains: $(STAMP)
 	$(PY) -m learning.tune --vehicle $(VEHICLE) --ship $(ARGS)
 
+# VEHICLE=bluerov2_heavy takes learning/config/train_tqc_*_bluerov2_heavy.yaml
+RECIPE_SUFFIX = $(if $(filter mola,$(VEHICLE)),,_$(VEHICLE))
+
 train-hp: $(STAMP)
-	$(PY) -m learning.train --config learning/config/train_tqc_hp.yaml $(ARGS)
+	$(PY) -m learning.train --config learning/config/train_tqc_hp$(RECIPE_SUFFIX).yaml $(ARGS)
 
 train-ea: $(STAMP)
-	$(PY) -m learning.train --config learning/config/train_tqc_ea.yaml $(ARGS)
+	$(PY) -m learning.train --config learning/config/train_tqc_ea$(RECIPE_SUFFIX).yaml $(ARGS)
 
 # SWEEP=FILE: every trial of a sweep file on Ray (local, or RAY_ADDRESS=... for a cluster)
 sweep: $(STAMP)
@@ -115,7 +118,7 @@ sweep: $(STAMP)
 # POLICY=hp|ea: copy the finished runs/tqc-<POLICY> into controller_node/models/
 ship-policy: $(STAMP)
 	@test -n "$(POLICY)" || (echo "make ship-policy: give POLICY=hp or POLICY=ea" >&2; exit 2)
-	$(PY) -m learning.train --config learning/config/train_tqc_$(POLICY).yaml --ship $(ARGS)
+	$(PY) -m learning.train --config learning/config/train_tqc_$(POLICY)$(RECIPE_SUFFIX).yaml --ship $(ARGS)
 
 # The paper's Fig. 2: SAC and TD3 on the from-scratch TQC-HP run's (v2) env, reward, seed
 # and budget (~35 min each here), then the figure and table (results/fig2_algorithms.png, results/fig2.md).
@@ -125,7 +128,7 @@ fig2: $(STAMP)
 	$(PY) -m evaluation.fig2
 
 eval: $(STAMP)
-	$(PY) -m evaluation $(ARGS)
+	$(PY) -m evaluation --vehicle $(VEHICLE) $(ARGS)
 
 # LOG=FILE.lcmlog [OUT=FILE.mcap]: a recorded log as MCAP for Foxglove
 mcap: $(STAMP)
@@ -137,7 +140,7 @@ front: $(STAMP)
 	$(PY) -m evaluation.front $(ARGS)
 
 eval-goals: $(STAMP)
-	$(PY) -m evaluation.goals $(ARGS)
+	$(PY) -m evaluation.goals --vehicle $(VEHICLE) $(ARGS)
 
 # The shipped results (results/) change only here: the newest `make eval` / `make eval-goals`
 # / `make eval-lcm` output in runs/eval/ is copied over them.

@@ -10,6 +10,7 @@ from typing import Protocol
 
 import numpy as np
 
+from auvstack import CONTROL_PERIOD_S
 from auvstack.errors import ConfigError
 from auvstack.vehicle import Vehicle
 from controller_node import task
@@ -17,8 +18,19 @@ from controller_node.pid import CascadedPID, load_gains, tuned_gains_path
 from controller_node.policy_export import MLPPolicy
 
 MODELS_DIR = Path(__file__).resolve().parent / "models"  # package data: in every install
-SHIPPED_POLICIES = {"tqc-hp": MODELS_DIR / "tqc_hp" / "policy.safetensors",
-                    "tqc-ea": MODELS_DIR / "tqc_ea" / "policy.safetensors"}
+POLICY_NAMES = ("tqc-hp", "tqc-ea")
+
+
+def shipped_policy_path(name: str, vehicle_name: str = "mola") -> Path:
+    """Where the shipped policy ``name`` for a vehicle lives: ``models/tqc_hp/`` for MOLA
+    (the paper's vehicle), ``models/tqc_hp_<vehicle>/`` for any other (what ``python -m
+    learning.train --ship`` writes for a run named ``tqc-hp-<vehicle>``)."""
+    vehicle = vehicle_name.lower()
+    folder = name.replace("-", "_") + ("" if vehicle == "mola" else f"_{vehicle}")
+    return MODELS_DIR / folder / "policy.safetensors"
+
+
+SHIPPED_POLICIES = {name: shipped_policy_path(name) for name in POLICY_NAMES}  # MOLA's
 
 
 class Controller(Protocol):
@@ -58,7 +70,10 @@ class PIDController:
 
 
 class PolicyController:
-    """A TQC (or SAC/TD3) actor on the paper's observation (controller_node.task)."""
+    """A TQC (or SAC/TD3) actor on the paper's observation (controller_node.task), or on
+    the ``integral`` one, whose pose-error integral this controller keeps. Like the PID's
+    integrators it is reset with each new run, not by a new goal: what it holds is the
+    vehicle's bias, which the next goal of a mission shares."""
 
     accepts_tilted_goals = False  # trained for level goals only
 
@@ -69,13 +84,18 @@ class PolicyController:
 
     def reset(self, n: int) -> None:
         self.prev_action = np.zeros((n, task.ACT_DIM))
+        self.integral = np.zeros((n, task.INTEGRAL_DIM)) \
+            if self.policy.observation == "integral" else None
 
     def act(self, p, q, nu, goal_p, goal_q) -> np.ndarray:
         if self.prev_action.shape[0] != np.shape(p)[0]:
             self.reset(np.shape(p)[0])
-        obs = task.observation(p, q, nu, self.prev_action, goal_p, goal_q)
+        obs = task.observation(p, q, nu, self.prev_action, goal_p, goal_q, self.integral)
         a = self.policy(obs)
         self.prev_action = a
+        if self.integral is not None:  # this step's error counts from the next step on
+            self.integral = task.integrate_error(self.integral, p, q, goal_p, goal_q,
+                                                 CONTROL_PERIOD_S)
         return task.action_to_pwm(a)
 
 
@@ -111,15 +131,18 @@ def check_vehicle(policy: MLPPolicy, source: str, vehicle: Vehicle,
 
 def load_controller(spec: str, vehicle: Vehicle, allow_vehicle_mismatch: bool = False
                     ) -> Controller:
-    """``pid``, ``tqc-hp``, ``tqc-ea``, a policy ``PATH.safetensors`` or a gains ``PATH.yaml``.
+    """``pid``, ``tqc-hp``, ``tqc-ea`` (the vehicle's own shipped policy,
+    :func:`shipped_policy_path`), a policy ``PATH.safetensors`` or a gains ``PATH.yaml``.
     A policy trained for another vehicle than ``vehicle`` is refused (:func:`check_vehicle`)."""
     if spec == "pid":
         return PIDController(vehicle)
-    if spec in SHIPPED_POLICIES:
-        path = SHIPPED_POLICIES[spec]
+    if spec in POLICY_NAMES:
+        path = shipped_policy_path(spec, vehicle.name)
         if not path.exists():
-            raise ConfigError(f"controller '{spec}': shipped policy missing (train it with "
-                              f"`make train-{spec.split('-')[1]}`)", source=str(path))
+            raise ConfigError(f"controller '{spec}': no shipped policy for {vehicle.name} "
+                              f"(train it with `make train-{spec.split('-')[1]} "
+                              f"VEHICLE={vehicle.name.lower()}`, then ship it)",
+                              source=str(path))
         policy = MLPPolicy.load(path)
         check_vehicle(policy, str(path), vehicle, allow_vehicle_mismatch)
         return PolicyController(policy, spec.upper())

@@ -41,7 +41,8 @@ def restamp(src: str | Path, dest: str | Path, metadata: dict) -> Path:
 
 
 class MLPPolicy:
-    """A deterministic policy: obs (N, 20) -> action (N, 8) in [-1, 1], numpy only."""
+    """A deterministic policy: obs (N, 20), or (N, 26) for the ``integral`` observation
+    (``controller_node.task``), -> action (N, 8) in [-1, 1], numpy only."""
 
     def __init__(self, layers: list[tuple[np.ndarray, np.ndarray]], metadata: dict | None = None,
                  source: str = "<memory>", obs_normalization: tuple | None = None):
@@ -49,9 +50,12 @@ class MLPPolicy:
         self.metadata = metadata or {}
         self.source = source
         self.obs_normalization = obs_normalization  # (mean, std, clip) or None
-        if self.layers[0][0].shape[1] != task.OBS_DIM:
-            raise ConfigError(f"model expects {self.layers[0][0].shape[1]} observations, "
-                              f"the task has {task.OBS_DIM}", source=source)
+        self.obs_dim = self.layers[0][0].shape[1]
+        try:
+            self.observation = task.observation_kind(self.obs_dim)
+        except ValueError as err:
+            raise ConfigError(f"model expects {self.obs_dim} observations: {err}",
+                              source=source) from err
         if self.layers[-1][0].shape[0] != task.ACT_DIM:
             raise ConfigError(f"model outputs {self.layers[-1][0].shape[0]} actions, "
                               f"the vehicle has {task.ACT_DIM} thrusters", source=source)
@@ -93,8 +97,9 @@ class MLPPolicy:
                 clip = float(meta.get("clip_obs", "nan"))
             except ValueError:
                 clip = float("nan")
-            if (mean is None or std is None or mean.shape != (task.OBS_DIM,)
-                    or std.shape != (task.OBS_DIM,) or not np.all(np.isfinite(mean))
+            n_obs = layers[0][0].shape[1]
+            if (mean is None or std is None or mean.shape != (n_obs,)
+                    or std.shape != (n_obs,) or not np.all(np.isfinite(mean))
                     or not np.all(std > 0) or not np.all(np.isfinite(std))
                     or not (np.isfinite(clip) and clip > 0)):
                 raise ConfigError("observation normalisation (obs_mean, obs_std, clip_obs) "

@@ -20,6 +20,18 @@ the paper's goal therefore flies to a level goal at any heading. Goals that are 
 level (roll or pitch ≠ 0) are outside what the policies were trained for
 (:func:`auvstack.workspace.is_level` tells them apart; controller_node refuses them).
 
+With ``observation: integral`` (an option of the training config; the paper's
+20 entries stay the default) six more entries follow: the integral of the pose error
+near the goal, the policies' counterpart of a PID's integrator, which lets them cancel
+a steady bias (payload, trim, current) they cannot see::
+
+        ∫ R_dᵀ e_p dt / INTEGRAL_POSITION_SCALE    m·s, only while ‖e_p‖ < INTEGRAL_RADIUS
+        ∫ e_θ dt / INTEGRAL_ATTITUDE_SCALE         rad·s, only while ‖e_θ‖ < INTEGRAL_ANGLE
+
+each clipped to [-1, 1] (conditional integration with clamping, the anti-windup of
+Åström & Hägglund 2006, §3.5). The integral sums the errors of the steps before the
+current one (rectangle rule, one control period each): 0 at the first step.
+
 Action a ∈ [-1, 1]⁸ → PWM = 1500 + 400·a µs (eq. for a(t)).
 
 Reward (eqs. 5a-5e), α_i <= 0 from Table I, T_i the normalised thruster commands::
@@ -38,11 +50,17 @@ import numpy as np
 from auvstack import DEFAULT_GOAL_POSITION
 from auvstack.rotations import attitude_error, euler_to_quat, quat_to_rotmat
 
-OBS_DIM = 20
+OBS_DIM = 20  # the paper's observation
+INTEGRAL_DIM = 6
+OBSERVATIONS = {"paper": OBS_DIM, "integral": OBS_DIM + INTEGRAL_DIM}  # kind -> size
 ACT_DIM = 8
 POSITION_SCALE = 5.0  # m: the 729-grid's largest error (5, 5, 2) m stays inside ±1
 LINEAR_SPEED_SCALE = 2.0  # m/s
 ANGULAR_RATE_SCALE = np.pi  # rad/s
+INTEGRAL_POSITION_SCALE = 1.0  # m·s: a 0.1 m offset held 10 s fills it
+INTEGRAL_ATTITUDE_SCALE = 0.5  # rad·s
+INTEGRAL_RADIUS = 1.0  # m: integrate only this close to the goal (no windup on the way)
+INTEGRAL_ANGLE = 0.5  # rad
 PWM_CENTER = 1500.0
 PWM_HALF_RANGE = 400.0
 
@@ -88,9 +106,32 @@ def in_goal_frame(vector_ned, goal_quaternion) -> np.ndarray:
     return np.einsum("...ji,...j->...i", R_d, vector_ned)
 
 
+def observation_kind(size: int) -> str:
+    """The observation kind of a policy whose input has ``size`` entries."""
+    for kind, n in OBSERVATIONS.items():
+        if n == size:
+            return kind
+    raise ValueError(f"no observation has {size} entries; known: {OBSERVATIONS}")
+
+
+def integrate_error(integral, position, quaternion, goal_position, goal_quaternion,
+                    dt: float) -> np.ndarray:
+    """One step of the pose-error integral of the ``integral`` observation (module
+    docstring): (N, 6) in, (N, 6) out, the step's error added where it is near the goal."""
+    e_p, e_theta = pose_error(position, quaternion, goal_position, goal_quaternion)
+    e_p = in_goal_frame(e_p, goal_quaternion)
+    near_p = np.linalg.norm(e_p, axis=-1, keepdims=True) < INTEGRAL_RADIUS
+    near_theta = np.linalg.norm(e_theta, axis=-1, keepdims=True) < INTEGRAL_ANGLE
+    increment = np.concatenate([np.where(near_p, e_p * dt / INTEGRAL_POSITION_SCALE, 0.0),
+                                np.where(near_theta, e_theta * dt / INTEGRAL_ATTITUDE_SCALE,
+                                         0.0)], axis=-1)
+    return np.clip(np.asarray(integral, dtype=float) + increment, -1.0, 1.0)
+
+
 def observation(position, quaternion, nu, prev_action, goal_position=DEFAULT_GOAL_POSITION,
-                goal_quaternion=GOAL_QUATERNION) -> np.ndarray:
-    """The 20-dim observation (module docstring), shape (N, 20), float32, in [-1, 1]."""
+                goal_quaternion=GOAL_QUATERNION, integral=None) -> np.ndarray:
+    """The 20-dim observation (module docstring), shape (N, 20), float32, in [-1, 1];
+    with ``integral`` (N, 6) (:func:`integrate_error`) the 26-dim one."""
     e_p, e_theta = pose_error(position, quaternion, goal_position, goal_quaternion)
     e_p = in_goal_frame(e_p, goal_quaternion)
     nu = np.asarray(nu, dtype=float)
@@ -101,7 +142,7 @@ def observation(position, quaternion, nu, prev_action, goal_position=DEFAULT_GOA
             nu[..., :3] / LINEAR_SPEED_SCALE,
             nu[..., 3:] / ANGULAR_RATE_SCALE,
             np.asarray(prev_action, dtype=float),
-        ],
+        ] + ([] if integral is None else [np.asarray(integral, dtype=float)]),
         axis=-1,
     )
     return np.clip(obs, -1.0, 1.0).astype(np.float32)

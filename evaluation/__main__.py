@@ -1,10 +1,13 @@
 """``make eval``: the paper's 729-episode protocol in-process, Table II, Figs. 3-5, robustness.
 
-    python -m evaluation [--controllers pid,tqc-hp,tqc-ea] [--robustness] [--out DIR]
+    python -m evaluation [--controllers pid,tqc-hp,tqc-ea] [--vehicle mola|bluerov2_heavy]
+                         [--robustness] [--out DIR]
 
 Every controller flies all 729 starts at once on the batched core (the dynamics of
 sim_node), noise off and ground-truth navigation as in the paper's evaluation. Writes
-``table2.md``, ``episodes.csv``, ``summary.json`` and the figures into ``runs/eval/``.
+``table2.md``, ``episodes.csv``, ``summary.json`` and the figures into ``runs/eval/``
+(``runs/eval/<vehicle>/`` for a vehicle other than MOLA, which flies the grid scaled to
+it, ``evaluation.rollout.vehicle_grid``; the paper's columns are MOLA's only).
 """
 
 from __future__ import annotations
@@ -23,7 +26,7 @@ from auvstack.cli import OneLineArgumentParser, run_main
 from auvstack.metrics import EpisodeMetrics
 from auvstack.vehicle import load_vehicle
 from controller_node.controllers import MODELS_DIR, load_controller
-from evaluation.rollout import Trajectories, evaluate, fig3_index, paper_grid, rollout
+from evaluation.rollout import Trajectories, evaluate, fig3_index, rollout, vehicle_grid
 from power_monitor.model import PowerModel
 
 RUNS_EVAL = RUNS_DIR / "eval"
@@ -53,8 +56,8 @@ class ControllerRun:
 
 def run_controllers(names, vehicle, params_factory=None, steps=EPISODE_STEPS
                     ) -> dict[str, ControllerRun]:
-    """Every controller of ``names`` over the 729 grid, by its label (PID, TQC-HP, ...)."""
-    grid = paper_grid()
+    """Every controller of ``names`` over the vehicle's 729 grid, by its label (PID, ...)."""
+    grid = vehicle_grid(vehicle)
     power = PowerModel(vehicle.supply_voltage)
     out = {}
     for name in names:
@@ -72,33 +75,31 @@ def fmt(mean_std):
     return f"{m:.2f} ± {s:.2f}"
 
 
-def table2(results) -> str:
+def table2(results, with_paper: bool = True) -> str:
+    """Table II of ``results``; ``with_paper``: the paper's columns beside ours (MOLA)."""
     names = list(results)
-    lines = ["| metric | " + " | ".join(f"{n} (ours)" for n in names) + " | " +
-             " | ".join(f"{n} (paper)" for n in names if n in PAPER) + " |",
-             "|---" * (1 + len(names) + sum(n in PAPER for n in names)) + "|"]
+    paper_names = [n for n in names if n in PAPER] if with_paper else []
+    def row(label, cells):
+        return f"| {label} | " + " | ".join(cells) + " |"
+
+    lines = [row("metric", [f"{n} (ours)" for n in names] + [f"{n} (paper)" for n in paper_names]),
+             "|---" * (1 + len(names) + len(paper_names)) + "|"]
     for key, label in ROWS:
         ours = [fmt(results[n].metrics.summary()[key]) for n in names]
-        paper = []
-        for n in names:
-            if n in PAPER:
-                paper.append(fmt(PAPER[n][key]) if key in PAPER[n] else
-                             f"{PAPER_POWER_VS_PID[n]} vs PID")
-        lines.append(f"| {label} | " + " | ".join(ours) + " | " + " | ".join(paper) + " |")
+        paper = [fmt(PAPER[n][key]) if key in PAPER[n] else f"{PAPER_POWER_VS_PID[n]} vs PID"
+                 for n in paper_names]
+        lines.append(row(label, ours + paper))
     settled = [f"{results[n].metrics.summary()['settled']}/729" for n in names]
-    lines.append("| settled episodes | " + " | ".join(settled) + " | " +
-                 " | ".join("–" for n in names if n in PAPER) + " |")
+    lines.append(row("settled episodes", settled + ["–" for _ in paper_names]))
     if "PID" in results:
         pid_p = results["PID"].metrics.summary()["mean_power_w"][0]
         rel = [f"{100 * (results[n].metrics.summary()['mean_power_w'][0] / pid_p - 1):+.0f} %"
                for n in names]
-        lines.append("| power vs PID | " + " | ".join(rel) + " | " +
-                     " | ".join(PAPER_POWER_VS_PID[n] for n in names if n in PAPER) + " |")
+        lines.append(row("power vs PID", rel + [PAPER_POWER_VS_PID[n] for n in paper_names]))
     return "\n".join(lines) + "\n"
 
 
-def write_csv(results, path: Path):
-    grid = paper_grid()
+def write_csv(results, path: Path, grid: np.ndarray):
     with path.open("w", newline="") as f:
         w = csv.writer(f)
         fields = list(EpisodeMetrics.FIELDS)
@@ -110,7 +111,7 @@ def write_csv(results, path: Path):
                             *[f"{row[k]:.9g}" for k in fields]])
 
 
-def figures(results, out: Path):
+def figures(results, out: Path, grid: np.ndarray, goal=(0.0, 0.0, 4.0)):
     import matplotlib
 
     matplotlib.use("Agg")
@@ -130,7 +131,9 @@ def figures(results, out: Path):
             ax.grid(alpha=0.3)
     axes[0].legend()
     axes[-1].set_xlabel("time (s)")
-    fig.suptitle("Fig. 3: start (-5, -5, 6 m; -π/2, π/2, -π/2) to goal (0, 0, 4 m)")
+    x0, y0, z0 = grid[i, :3]
+    fig.suptitle(f"Fig. 3: start ({x0:g}, {y0:g}, {z0:g} m; -π/2, π/2, -π/2) to goal "
+                 f"({goal[0]:g}, {goal[1]:g}, {goal[2]:g} m)")
     fig.tight_layout()
     fig.savefig(out / "fig3_episode.png", dpi=100)
     plt.close(fig)
@@ -141,7 +144,7 @@ def figures(results, out: Path):
         traj = run.trajectories
         p = traj.position[:, i]
         ax.plot(p[:, 0], p[:, 1], p[:, 2], label=name)
-    ax.scatter([0], [0], [4], marker="*", s=120, color="k", label="goal")
+    ax.scatter([goal[0]], [goal[1]], [goal[2]], marker="*", s=120, color="k", label="goal")
     ax.set_xlabel("x N (m)")
     ax.set_ylabel("y E (m)")
     ax.set_zlabel("z down (m)")
@@ -198,28 +201,35 @@ def main(argv=None) -> int:
     p = OneLineArgumentParser(prog="evaluation", description=__doc__)
     p.add_argument("--controllers", default="pid,tqc-hp,tqc-ea",
                    help="comma-separated: pid, tqc-hp, tqc-ea or policy / gains paths")
-    p.add_argument("--out", default=str(RUNS_EVAL),
-                   help=f"output folder (default {RUNS_EVAL}; `make ship-results` copies it "
-                        "into results/)")
+    p.add_argument("--vehicle", default="mola",
+                   help="mola, bluerov2_heavy or PATH.yaml (its own grid, gains and policies)")
+    p.add_argument("--out", default=None,
+                   help=f"output folder (default {RUNS_EVAL}, or {RUNS_EVAL}/<vehicle>; "
+                        "`make ship-results` copies it into results/)")
     p.add_argument("--robustness", action="store_true", help="also the robustness table")
     p.add_argument("--no-figures", action="store_true", help="tables only, no figures")
     args = p.parse_args(argv)
 
     def body():
         names = [n.strip() for n in args.controllers.split(",") if n.strip()]
-        out = Path(args.out)
+        vehicle = load_vehicle(args.vehicle)
+        is_mola = vehicle.name.lower() == "mola"
+        out = Path(args.out or (RUNS_EVAL if is_mola else RUNS_EVAL / vehicle.name.lower()))
         out.mkdir(parents=True, exist_ok=True)
-        vehicle = load_vehicle("mola")
+        grid = vehicle_grid(vehicle)
         t0 = time.perf_counter()
         results = run_controllers(names, vehicle)
         wall = time.perf_counter() - t0
-        table = table2(results)
+        table = table2(results, with_paper=is_mola)
         timing = ", ".join(f"{n} {r.wall_s:.1f} s" for n, r in results.items())
-        header = ("# Table II on our simulator (729 episodes, noise off, ground truth)\n\n"
-                  "Command: `make eval` (python -m evaluation). Settling: ‖e_p‖ ≤ 0.25 m and "
+        command = "`make eval`" if is_mola else f"`make eval VEHICLE={args.vehicle}`"
+        on = "" if is_mola else (f", {vehicle.name} on its grid "
+                                 f"(evaluation.rollout.vehicle_grid)")
+        header = (f"# Table II on our simulator (729 episodes, noise off, ground truth{on})\n\n"
+                  f"Command: {command} (python -m evaluation). Settling: ‖e_p‖ ≤ 0.25 m and "
                   "θ ≤ 0.15 rad from t_s to the end of the 40 s episode.\n\n")
         (out / "table2.md").write_text(header + table + f"\nWall time: {wall:.1f} s ({timing}).\n")
-        write_csv(results, out / "episodes.csv")
+        write_csv(results, out / "episodes.csv", grid)
         table_power = PowerModel(vehicle.supply_voltage, mode="table")
         lines = []
         for n, run in results.items():
@@ -241,16 +251,17 @@ def main(argv=None) -> int:
         print(f"in-process evaluation of {len(names)} controllers x 729 episodes: {wall:.1f} s "
               f"({timing})")
         if not args.no_figures:
-            figures(results, out)
-            training_curves(out)
+            figures(results, out, grid)
+            if is_mola:
+                training_curves(out)
         if args.robustness:
             from evaluation import robustness
 
             rob = robustness.run(names, vehicle, LABELS)
             (out / "robustness.md").write_text(
-                "# Robustness (PID gains and policies unchanged, 729 grid)\n\n"
-                "Command: `make eval ARGS=--robustness` (evaluation/robustness.py has the "
-                "cases).\n\n" + rob)
+                f"# Robustness (PID gains and policies unchanged, 729 grid{on})\n\n"
+                f"Command: {command[:-1]} ARGS=--robustness` (evaluation/robustness.py has "
+                "the cases).\n\n" + rob)
             print(rob)
         return 0
 

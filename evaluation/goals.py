@@ -13,6 +13,10 @@ x, y ∈ [-5, 5] m, z ∈ [3, 8] m, with headings uniform in [-π, π). Two halv
 - ``random``: 729 starts ±5 m horizontally and ±2 m in depth from their goal, each
   Euler angle (roll, pitch, yaw, NED) uniform in [-π/2, π/2].
 
+For a vehicle other than MOLA (``--vehicle``) both halves take its grid's scale
+(``evaluation.rollout.GRID_SCALE``): the grid half starts from its scaled grid, the
+random half within the scaled offsets. The goals' box is the same.
+
 Every controller flies every pair for 40 s on the batched core (noise off, ground
 truth), as ``make eval`` does. Writes ``goals_table.md`` (a Table II-style table per
 half, and each half against the 729 grid) and ``goals_episodes.csv``.
@@ -34,7 +38,8 @@ from auvstack.rotations import euler_to_quat, quat_multiply, quat_to_rotmat
 from auvstack.vehicle import load_vehicle
 from controller_node import task
 from controller_node.controllers import load_controller
-from evaluation.rollout import Trajectories, evaluate, paper_grid, rollout, rollout_poses
+from evaluation.rollout import (GRID_SCALE, Trajectories, evaluate, rollout, rollout_poses,
+                                vehicle_grid)
 from power_monitor.model import PowerModel
 
 GOALS_SEED = 7
@@ -64,10 +69,12 @@ class GoalPairs:
                          self.goal_position[idx], self.goal_quaternion[idx], self.half[idx])
 
 
-def goal_pairs(seed: int = GOALS_SEED) -> GoalPairs:
-    """The protocol's 1458 pairs (module docstring): the grid half first, in grid order."""
+def goal_pairs(seed: int = GOALS_SEED, vehicle=None) -> GoalPairs:
+    """The protocol's 1458 pairs (module docstring): the grid half first, in grid order;
+    scaled to ``vehicle`` (default MOLA's, the paper's)."""
     rng = np.random.default_rng(seed)
-    grid = paper_grid()
+    grid = vehicle_grid(vehicle)
+    scale = GRID_SCALE.get(vehicle.name.lower(), 1.0) if vehicle is not None else 1.0
     n = len(grid)
 
     def goals():
@@ -83,7 +90,7 @@ def goal_pairs(seed: int = GOALS_SEED) -> GoalPairs:
     grid_quat = quat_multiply(g_quat, euler_to_quat(grid[:, 3], grid[:, 4], grid[:, 5]))
 
     r_pos, r_quat = goals()
-    rand_pos = r_pos + rng.uniform(-1.0, 1.0, (n, 3)) * RANDOM_OFFSET_M
+    rand_pos = r_pos + rng.uniform(-1.0, 1.0, (n, 3)) * RANDOM_OFFSET_M * scale
     rpy = rng.uniform(-np.pi / 2, np.pi / 2, (n, 3))
     rand_quat = euler_to_quat(rpy[:, 0], rpy[:, 1], rpy[:, 2])
     return GoalPairs(
@@ -175,16 +182,19 @@ def main(argv=None) -> int:
     p.add_argument("--controllers", default="pid,tqc-hp,tqc-ea",
                    help="comma-separated: pid, tqc-hp, tqc-ea or policy/gains paths")
     p.add_argument("--seed", type=int, default=GOALS_SEED, help="the pairs' seed (default 7)")
-    p.add_argument("--out", default=str(RUNS_EVAL), help=f"output folder (default {RUNS_EVAL})")
+    p.add_argument("--vehicle", default="mola", help="mola, bluerov2_heavy or PATH.yaml")
+    p.add_argument("--out", default=None,
+                   help=f"output folder (default {RUNS_EVAL}, or {RUNS_EVAL}/<vehicle>)")
     args = p.parse_args(argv)
 
     def body():
         names = [n.strip() for n in args.controllers.split(",") if n.strip()]
-        out = Path(args.out)
+        vehicle = load_vehicle(args.vehicle)
+        is_mola = vehicle.name.lower() == "mola"
+        out = Path(args.out or (RUNS_EVAL if is_mola else RUNS_EVAL / vehicle.name.lower()))
         out.mkdir(parents=True, exist_ok=True)
-        vehicle = load_vehicle("mola")
         power = PowerModel(vehicle.supply_voltage)
-        pairs = goal_pairs(args.seed)
+        pairs = goal_pairs(args.seed, vehicle)
         results, grid_summary, walls = {}, {}, []
         for name in names:
             label = LABELS.get(name, name)
@@ -193,10 +203,12 @@ def main(argv=None) -> int:
                 fly(load_controller(name, vehicle), pairs, vehicle), pairs, power)
             walls.append(f"{label} {time.perf_counter() - t0:.1f} s")
             grid_summary[label] = evaluate(rollout(
-                load_controller(name, vehicle), paper_grid(), vehicle), power).summary()
+                load_controller(name, vehicle), vehicle_grid(vehicle), vehicle), power).summary()
         text = table(results, grid_summary, pairs)
-        header = ("# The goal protocol (1458 pairs, level goals at any heading)\n\n"
-                  f"Command: `make eval-goals` (python -m evaluation.goals --seed {args.seed})."
+        on = "" if is_mola else f", {vehicle.name}, offsets scaled to it"
+        command = "make eval-goals" + ("" if is_mola else f" VEHICLE={args.vehicle}")
+        header = (f"# The goal protocol (1458 pairs, level goals at any heading{on})\n\n"
+                  f"Command: `{command}` (python -m evaluation.goals --seed {args.seed})."
                   " Goals in x, y ∈ [-5, 5] m, z ∈ [3, 8] m, heading uniform; settling as in "
                   "Table II.\n\n")
         (out / "goals_table.md").write_text(header + text + f"\nWall time: {', '.join(walls)}.\n")

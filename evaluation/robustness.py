@@ -23,7 +23,7 @@ import numpy as np
 
 from auvstack.vehicle import Vehicle
 from controller_node.controllers import load_controller
-from evaluation.rollout import Latency, evaluate, paper_grid, rollout
+from evaluation.rollout import Latency, evaluate, rollout, vehicle_grid
 from power_monitor.model import PowerModel
 from sim_node import core
 
@@ -83,7 +83,7 @@ def cases(vehicle: Vehicle) -> list[Case]:
 
 def fly(case: Case, name: str, power: PowerModel, nominal: Vehicle) -> dict:
     """The controller as built for the ``nominal`` vehicle, flying the case's plant."""
-    grid = paper_grid()
+    grid = vehicle_grid(nominal)
     controller = load_controller(name, nominal)
     if case.dead_reckoning:
         from evaluation.dead_reckoning import rollout_dead_reckoning

@@ -38,6 +38,8 @@ def vehicle_grid(vehicle: Vehicle | None = None) -> np.ndarray:
     positions goal + scale × (paper grid − goal), attitudes the paper's."""
     scale = GRID_SCALE.get(vehicle.name.lower(), 1.0) if vehicle is not None else 1.0
     grid = paper_grid()
+    if scale == 1.0:
+        return grid
     goal = np.asarray(DEFAULT_GOAL_POSITION)
     grid[:, :3] = goal + scale * (grid[:, :3] - goal)
     return grid

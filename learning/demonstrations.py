@@ -150,7 +150,7 @@ class Demonstrations:
 
     def pairs(self) -> tuple[np.ndarray, np.ndarray]:
         """(observation, PID action) rows for behaviour cloning."""
-        return (self.obs.reshape(-1, task.OBS_DIM), self.expert_action.reshape(-1, task.ACT_DIM))
+        return (self.obs.reshape(-1, self.obs.shape[-1]), self.expert_action.reshape(-1, task.ACT_DIM))
 
     def episode_returns(self) -> np.ndarray:
         """Return of every episode (episodes × envs values)."""
@@ -179,7 +179,7 @@ def collect(env_config: EnvConfig, n_envs: int, episodes_per_env: int, seed: int
     """Fly ``controller`` (default: the tuned PID, on the true state as in the in-process
     evaluation) for whole episodes in N environments of the training task.
 
-    With ``learner`` (observation (N, 20) -> action (N, 8)) the learner flies and the PID
+    With ``learner`` (observation (N, 20 or 26) -> action (N, 8)) the learner flies and the PID
     only labels each visited state with its own command, its integrators running along
     the learner's trajectory (DAgger, Ross et al. 2011): the states a cloned policy
     reaches by its own small errors, which the PID's flights never visit."""
@@ -187,7 +187,7 @@ def collect(env_config: EnvConfig, n_envs: int, episodes_per_env: int, seed: int
     controller = controller or demonstrator(batch.vehicle)
     steps = env_config.episode_steps
     T = episodes_per_env * steps
-    obs = np.empty((T, n_envs, task.OBS_DIM), np.float32)
+    obs = np.empty((T, n_envs, env_config.obs_dim), np.float32)
     next_obs = np.empty_like(obs)
     action = np.empty((T, n_envs, task.ACT_DIM), np.float32)
     expert_action = np.empty_like(action)

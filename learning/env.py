@@ -23,6 +23,10 @@ from controller_node import task
 from sim_node import core
 
 
+DEFAULT_RANDOMIZATION = {"mass": 0.1, "buoyancy": 0.01, "damping": 0.2, "thrust": 0.15,
+                         "current": 0.0, "failed_thruster": 0.0}
+
+
 @dataclass
 class EnvConfig:
     """Options of the training environment (all documented in README, 'TQC')."""
@@ -33,12 +37,21 @@ class EnvConfig:
     start_distribution: str = "wide"  # 'paper' or 'wide' (task.START_DISTRIBUTIONS)
     episode_steps: int = EPISODE_STEPS
     domain_randomization: bool = False
-    randomization: dict = field(default_factory=lambda: {
-        "mass": 0.1, "buoyancy": 0.01, "damping": 0.2, "thrust": 0.15})
+    #: with ``domain_randomization``, drawn per episode (``_randomize``): mass, buoyancy,
+    #: damping and each thruster's strength × U(1 ± spread); a current of U(0, current)
+    #: m/s from a uniform direction in the horizontal plane; one thruster, drawn
+    #: uniformly, failed (strength 0) with probability ``failed_thruster``.
+    randomization: dict = field(default_factory=lambda: dict(DEFAULT_RANDOMIZATION))
     goal: tuple = DEFAULT_GOAL_POSITION
     #: [low, high] s: each step's command reaches the thrusters U(low, high) into the step
     #: (drawn per environment and step; ``core.step``'s actuation delay). [0, 0]: none.
     actuation_delay_s: tuple = (0.0, 0.0)
+    #: 'paper' (the 20 entries) or 'integral' (+ the pose-error integral, task.py)
+    observation: str = "paper"
+
+    @property
+    def obs_dim(self) -> int:
+        return task.OBSERVATIONS[self.observation]
 
     def validate(self) -> None:
         if self.reward not in task.REWARDS:
@@ -46,8 +59,21 @@ class EnvConfig:
         if self.start_distribution not in task.START_DISTRIBUTIONS:
             raise ValueError(f"start_distribution '{self.start_distribution}' unknown; "
                              f"choose {list(task.START_DISTRIBUTIONS)}")
+        if self.observation not in task.OBSERVATIONS:
+            raise ValueError(f"observation '{self.observation}' unknown; choose "
+                             f"{list(task.OBSERVATIONS)}")
         if self.episode_steps < 1 or self.reward_scale <= 0:
             raise ValueError("episode_steps must be >= 1 and reward_scale > 0")
+        r = self.randomization
+        if not isinstance(r, dict) or not set(r) <= set(DEFAULT_RANDOMIZATION):
+            raise ValueError(f"randomization must be a mapping with keys from "
+                             f"{sorted(DEFAULT_RANDOMIZATION)}, got {r!r}")
+        for key, value in r.items():
+            upper = 1.0 if key in ("failed_thruster", "current") else 0.9
+            if not isinstance(value, (int, float)) or isinstance(value, bool) or not (
+                    0.0 <= value <= upper):
+                raise ValueError(f"randomization.{key} must be a number in [0, {upper}], "
+                                 f"got {value!r}")
         d = self.actuation_delay_s
         if (not isinstance(d, (list, tuple)) or len(d) != 2
                 or not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in d)
@@ -57,20 +83,29 @@ class EnvConfig:
 
 
 def _randomize(params: core.Params, vehicle: Vehicle, idx: np.ndarray, rng, spread: dict):
-    """Resample mass, buoyancy, damping and thruster strength of envs ``idx`` in place:
+    """Resample the model of envs ``idx`` in place (``EnvConfig.randomization``):
     ``core.make_params`` builds their parameters (the one place for M and M⁻¹)."""
     k = len(idx)
+    spread = {**DEFAULT_RANDOMIZATION, **spread}
 
     def scale(name, shape):
         return 1 + rng.uniform(-spread[name], spread[name], shape)
 
     ms, bs, ds = scale("mass", k), scale("buoyancy", k), scale("damping", k)
     ts = scale("thrust", (k, vehicle.num_thrusters))
+    if spread["failed_thruster"] > 0:  # drawn only when asked, as the current below
+        failed = np.flatnonzero(rng.uniform(size=k) < spread["failed_thruster"])
+        ts[failed, rng.integers(0, vehicle.num_thrusters, len(failed))] = 0.0
     fresh = core.make_params(vehicle, k, mass_scale=ms, buoyancy_scale=bs, damping_scale=ds,
                              thrust_scale=ts)
     for name in ("M_inv", "inertia_o", "mass", "weight", "buoyancy", "linear_damping",
                  "quadratic_damping", "thrust_scale"):
         getattr(params, name)[idx] = getattr(fresh, name)
+    if spread["current"] > 0:  # drawn only when asked: configs without it keep their stream
+        speed = rng.uniform(0.0, spread["current"], k)
+        heading = rng.uniform(-np.pi, np.pi, k)
+        params.current_ned[idx] = np.column_stack([speed * np.cos(heading),
+                                                   speed * np.sin(heading), np.zeros(k)])
 
 
 class AUVBatch:
@@ -88,6 +123,8 @@ class AUVBatch:
         self.goal = np.asarray(config.goal, dtype=float)
         self.state = core.initial_state(np.tile(self.goal, (n, 1)), np.tile([0, 0, 0, 1.0], (n, 1)))
         self.prev_action = np.zeros((n, task.ACT_DIM))
+        self.integral = np.zeros((n, task.INTEGRAL_DIM)) if config.observation == "integral" \
+            else None
         self.steps = np.zeros(n, dtype=int)
         self.episode_return = np.zeros(n)
 
@@ -101,6 +138,8 @@ class AUVBatch:
         x[idx, 3:7] = q
         self.state = core.SimState(x=x, t=self.state.t)
         self.prev_action[idx] = 0.0
+        if self.integral is not None:
+            self.integral[idx] = 0.0
         self.steps[idx] = 0
         self.episode_return[idx] = 0.0
         if self.config.domain_randomization:
@@ -110,10 +149,15 @@ class AUVBatch:
     def observe(self) -> np.ndarray:
         s = self.state
         return task.observation(s.position, s.quaternion, s.nu, self.prev_action, self.goal,
-                                task.GOAL_QUATERNION)
+                                task.GOAL_QUATERNION, self.integral)
 
     def step(self, action: np.ndarray):
         action = np.clip(np.asarray(action, dtype=float).reshape(self.n, task.ACT_DIM), -1, 1)
+        if self.integral is not None:  # the error of the state the action was chosen in
+            s = self.state
+            self.integral = task.integrate_error(self.integral, s.position, s.quaternion,
+                                                 self.goal, task.GOAL_QUATERNION,
+                                                 CONTROL_PERIOD_S)
         low, high = self.config.actuation_delay_s
         if high > 0:
             self.state = core.step(self.state, task.action_to_pwm(action), self.params,
@@ -143,7 +187,7 @@ class AUVVecEnv(VecEnv):
 
     def __init__(self, n: int, config: EnvConfig | None = None, seed: int | None = None):
         self.batch = AUVBatch(n, config or EnvConfig(), seed)
-        obs_space = gym.spaces.Box(-1.0, 1.0, (task.OBS_DIM,), dtype=np.float32)
+        obs_space = gym.spaces.Box(-1.0, 1.0, (self.batch.config.obs_dim,), dtype=np.float32)
         act_space = gym.spaces.Box(-1.0, 1.0, (task.ACT_DIM,), dtype=np.float32)
         super().__init__(n, obs_space, act_space)
         self._actions = None
@@ -202,7 +246,8 @@ class AUVEnv(gym.Env):
     def __init__(self, config: EnvConfig | None = None):
         self.config = config or EnvConfig()
         self.batch = AUVBatch(1, self.config)
-        self.observation_space = gym.spaces.Box(-1.0, 1.0, (task.OBS_DIM,), dtype=np.float32)
+        self.observation_space = gym.spaces.Box(-1.0, 1.0, (self.config.obs_dim,),
+                                                dtype=np.float32)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (task.ACT_DIM,), dtype=np.float32)
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):

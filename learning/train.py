@@ -52,7 +52,7 @@ _OPTIONAL = {"top_quantiles_to_drop_per_net", "n_quantiles", "n_critics", "ent_c
              "action_noise_std", "max_wall_time_s", "init_from", "learning_rate_final",
              "normalize_observations", "demonstrations", "n_steps", "target_entropy"}
 _ENV_KEYS = {"reward", "reward_scale", "start_distribution", "domain_randomization", "vehicle",
-             "actuation_delay_s"}
+             "actuation_delay_s", "observation", "randomization"}
 
 
 def merged(base: dict, override: dict) -> dict:

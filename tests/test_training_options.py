@@ -1,4 +1,5 @@
-"""Training options for robust policies: actuation delay and the vehicle, checked at load."""
+"""Training options for robust policies: actuation delay, the randomised model, the
+integral observation and the vehicle, checked at load."""
 
 from __future__ import annotations
 
@@ -18,6 +19,10 @@ from sim_node import core
     ("env.vehicle=submarine", "env.vehicle"),
     ("env.reward=tqc-hpp", "env.reward"),
     ("env.domain_randomization=maybe", "env.domain_randomization"),
+    ("env.observation=history", "env.observation"),
+    ("env.randomization={current: 2.0}", "env.randomization"),
+    ("env.randomization={wind: 0.1}", "env.randomization"),
+    ("env.randomization={failed_thruster: -0.5}", "env.randomization"),
 ])
 def test_a_bad_training_option_exits_2_with_one_line(override, needle):
     r = run_cli("-m", "learning.train", "--config", "learning/config/train_tqc_hp.yaml",
@@ -50,3 +55,73 @@ def test_the_env_applies_each_action_late_by_its_delay():
                     pwm_before=task.action_to_pwm(np.zeros_like(action)), delay_s=d)
     np.testing.assert_array_equal(again.state.x, ref.x)
     assert np.all((d >= 0.02) & (d <= 0.03))
+
+
+def test_randomisation_draws_currents_and_failed_thrusters_within_their_bounds():
+    spread = {"current": 0.2, "failed_thruster": 0.5, "mass": 0.15}
+    b = AUVBatch(400, EnvConfig(domain_randomization=True, randomization=spread), seed=3)
+    b.reset_indices(np.arange(400))
+    speed = np.linalg.norm(b.params.current_ned, axis=1)
+    assert speed.max() <= 0.2 and speed.min() < 0.02 and speed.max() > 0.18
+    assert np.all(b.params.current_ned[:, 2] == 0.0)
+    failed = np.sum(b.params.thrust_scale == 0.0, axis=1)
+    assert failed.max() == 1 and 0.4 < failed.mean() < 0.6  # one thruster, half the episodes
+    assert np.all(np.abs(b.params.mass / b.vehicle.mass - 1) <= 0.15 + 1e-12)
+    # without the two new keys the draws are the ones they always were
+    old, new = (AUVBatch(8, EnvConfig(domain_randomization=True, randomization=r), seed=0)
+                for r in ({"mass": 0.1}, {"mass": 0.1, "current": 0.0}))
+    for b in (old, new):
+        b.reset_indices(np.arange(8))
+    np.testing.assert_array_equal(old.params.mass, new.params.mass)
+    assert np.all(new.params.current_ned == 0.0)
+
+
+def test_the_integral_observation_sums_the_error_near_the_goal_only():
+    near = np.array([[0.2, -0.1, 0.05]])
+    q_level = np.array([[0.0, 0.0, 0.0, 1.0]])
+    goal = np.array([0.0, 0.0, 4.0])
+    integral = np.zeros((1, task.INTEGRAL_DIM))
+    for _ in range(10):
+        integral = task.integrate_error(integral, goal + near, q_level, goal,
+                                        task.GOAL_QUATERNION, 0.05)
+    np.testing.assert_allclose(integral[0, :3], near[0] * 0.5 / task.INTEGRAL_POSITION_SCALE)
+    np.testing.assert_allclose(integral[0, 3:], 0.0, atol=1e-12)
+    far = task.integrate_error(integral, goal + [[3.0, 0, 0]], q_level, goal,
+                               task.GOAL_QUATERNION, 0.05)
+    np.testing.assert_array_equal(far, integral)  # held on the way, no windup
+    for _ in range(400):
+        integral = task.integrate_error(integral, goal + near, q_level, goal,
+                                        task.GOAL_QUATERNION, 0.05)
+    assert np.abs(integral).max() == 1.0  # clamped
+    obs = task.observation(goal + near, q_level, np.zeros((1, 6)), np.zeros((1, 8)), goal,
+                           task.GOAL_QUATERNION, integral)
+    assert obs.shape == (1, task.OBSERVATIONS["integral"])
+    np.testing.assert_array_equal(obs[:, :20], task.observation(
+        goal + near, q_level, np.zeros((1, 6)), np.zeros((1, 8)), goal))
+
+
+def test_a_policy_controller_feeds_the_integral_exactly_as_the_env_does():
+    """An MLP on 26 inputs flown by PolicyController from the env's starts takes the
+    env's own observations, the integral included, step for step."""
+    from controller_node.controllers import PolicyController
+    from controller_node.policy_export import MLPPolicy
+
+    rng = np.random.default_rng(0)
+    dim = task.OBSERVATIONS["integral"]
+    policy = MLPPolicy([(rng.normal(0, 0.3, (32, dim)), np.zeros(32)),
+                        (rng.normal(0, 0.3, (8, 32)), np.zeros(8))])
+    assert policy.observation == "integral"
+    env = AUVBatch(6, EnvConfig(observation="integral", start_distribution="paper"), seed=2)
+    env.reset_indices(np.arange(6))
+    env.state = core.SimState(x=env.state.x.copy(), t=env.state.t)
+    env.state.x[:3, 0:3] = env.goal + 0.3  # three start near the goal: the integral grows
+    controller = PolicyController(policy)
+    controller.reset(6)
+    for _ in range(40):
+        s = env.state
+        obs = env.observe()
+        pwm = controller.act(s.position, s.quaternion, s.nu, env.goal, task.GOAL_QUATERNION)
+        np.testing.assert_array_equal(pwm, task.action_to_pwm(policy(obs)))
+        env.step(policy(obs))
+    assert np.abs(env.integral[:3]).max() > 0.01
+    np.testing.assert_array_equal(controller.integral, env.integral)
