@@ -266,43 +266,34 @@ def _mean_q(critic, obs, action):
     return out.reshape(out.shape[0], -1).mean(dim=1)
 
 
-class DemoRegularisedOptimizer:
-    """The actor's optimizer with part 3 of the module docstring added to each step.
+class ActorRegulariser:
+    """Part 3 of the module docstring, applied around each step of the actor's optimizer.
 
-    SB3's TQC calls ``zero_grad()``, back-propagates its actor loss, then ``step()``;
-    ``step()`` here skips the update while the actor is frozen, and otherwise adds the
-    gradient of ``w(t) · ‖tanh(μ(s_d)) − a_d‖²`` and steps the wrapped optimizer at
-    ``actor_learning_rate_scale`` times the learning rate SB3's schedule set.
-    Everything else (``param_groups`` for the learning-rate schedule, ``state_dict`` for
-    checkpoints) is the wrapped optimizer's."""
+    :class:`learning.algorithms.DemoRegularised` (a TQC / SAC subclass overriding
+    ``train()``) freezes the actor while ``frozen(env_steps)``, and otherwise registers
+    :meth:`before_step` and :meth:`after_step` as the optimizer's step pre- and post-hooks
+    (``torch.optim.Optimizer.register_step_pre_hook``): SB3 back-propagates its actor
+    loss, ``before_step`` adds the gradient of ``w(t) · ‖tanh(μ(s_d)) − a_d‖²`` and scales
+    the learning rate by ``actor_learning_rate_scale``, the optimizer steps, and
+    ``after_step`` puts back the learning rate SB3's schedule set."""
 
-    def __init__(self, inner, actor, pairs: tuple[np.ndarray, np.ndarray], cfg: DemoConfig,
-                 clock, seed: int, critic=None):
+    def __init__(self, actor, pairs: tuple[np.ndarray, np.ndarray], cfg: DemoConfig,
+                 seed: int, critic=None):
         import torch as th
 
         if cfg.bc_q_filter and critic is None:
             raise ValueError("bc_q_filter needs the critic")
-        self.inner = inner
         self.actor = actor
         self.critic = critic
         self.kept_fraction = float("nan")  # share of the last batch the Q filter kept
         self.obs, self.act = (th.as_tensor(x) for x in pairs)  # Demonstrations.pairs()
         self.cfg = cfg
-        self.clock = clock  # () -> env steps so far (model.num_timesteps)
         self.rng = np.random.default_rng(seed)
+        self._learning_rates: list[float] = []
 
-    @property
-    def param_groups(self):
-        return self.inner.param_groups
-
-    def zero_grad(self, set_to_none: bool = True) -> None:
-        self.inner.zero_grad(set_to_none=set_to_none)
-
-    def state_dict(self):
-        return self.inner.state_dict()
-
-    def load_state_dict(self, state) -> None:
-        self.inner.load_state_dict(state)
+    def frozen(self, env_steps: int) -> bool:
+        """True while the critics alone learn (``actor_frozen_env_steps``)."""
+        return env_steps < self.cfg.actor_frozen_env_steps
 
     def q_filter(self, obs, act):
         """1 where the critics value the demonstrated action above the actor's own
@@ -317,28 +308,23 @@ class DemoRegularisedOptimizer:
         self.kept_fraction = float(keep.mean())
         return keep
 
-    def step(self, closure=None):
+    def before_step(self, optimizer, env_steps: int) -> None:
         import torch as th
 
-        t = self.clock()
-        if t < self.cfg.actor_frozen_env_steps:
-            return None
-        w = self.cfg.weight(t)
+        w = self.cfg.weight(env_steps)
         if w > 0:
             idx = th.as_tensor(self.rng.integers(0, len(self.obs), self.cfg.bc_batch_size))
             obs, act = self.obs[idx], self.act[idx]
             rows = self.q_filter(obs, act) if self.cfg.bc_q_filter else None
             (w * _bc_loss(self.actor, obs, act, None, self.cfg.bc_saturation_weight,
                           rows)).backward()
-        scale = self.cfg.actor_learning_rate_scale
-        lrs = [g["lr"] for g in self.inner.param_groups]
-        for g in self.inner.param_groups:
-            g["lr"] *= scale
-        try:
-            return self.inner.step(closure)
-        finally:  # SB3's schedule owns the learning rate between steps
-            for g, lr in zip(self.inner.param_groups, lrs, strict=True):
-                g["lr"] = lr
+        self._learning_rates = [g["lr"] for g in optimizer.param_groups]
+        for g in optimizer.param_groups:
+            g["lr"] *= self.cfg.actor_learning_rate_scale
+
+    def after_step(self, optimizer) -> None:
+        for g, lr in zip(optimizer.param_groups, self._learning_rates, strict=True):
+            g["lr"] = lr  # SB3's schedule owns the learning rate between steps
 
 
 def seed_actor(model, env_config: EnvConfig, cfg: DemoConfig, seed: int,
@@ -392,8 +378,6 @@ def load_pairs(path) -> tuple[np.ndarray, np.ndarray]:
 
 def regularise_actor(model, pairs: tuple[np.ndarray, np.ndarray], cfg: DemoConfig,
                      seed: int) -> None:
-    """Part 3: wrap the actor's optimizer (``DemoRegularisedOptimizer``) around the
-    (observation, PID action) pairs."""
-    model.actor.optimizer = DemoRegularisedOptimizer(
-        model.actor.optimizer, model.actor, pairs, cfg, lambda: model.num_timesteps, seed,
-        critic=model.critic)
+    """Part 3 on a :class:`learning.algorithms.DemoRegularised` model: its actor learns
+    with the regulariser of the (observation, PID action) pairs from now on."""
+    model.regulariser = ActorRegulariser(model.actor, pairs, cfg, seed, critic=model.critic)

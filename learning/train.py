@@ -230,8 +230,8 @@ def net_arch(cfg: dict) -> list | dict:
 
 def make_model(cfg: dict, env, tensorboard_dir: str | None):
     import torch
-    from sb3_contrib import TQC
-    from stable_baselines3 import SAC, TD3
+
+    from learning.algorithms import LabSAC, LabTD3, LabTQC
 
     torch.set_num_threads(max(1, cfg["torch_threads"]))
     common = dict(
@@ -249,10 +249,10 @@ def make_model(cfg: dict, env, tensorboard_dir: str | None):
         pk = common["policy_kwargs"]
         pk["n_quantiles"] = cfg.get("n_quantiles", 25)
         pk["n_critics"] = cfg.get("n_critics", 2)
-        return TQC("MlpPolicy", env, top_quantiles_to_drop_per_net=cfg.get(
+        return LabTQC("MlpPolicy", env, top_quantiles_to_drop_per_net=cfg.get(
             "top_quantiles_to_drop_per_net", 2), **entropy, **common)
     if cfg["algo"] == "sac":
-        return SAC("MlpPolicy", env, **entropy, **common)
+        return LabSAC("MlpPolicy", env, **entropy, **common)
     # TD3's policy is deterministic: it explores only through added Gaussian action noise
     # (Fujimoto et al. 2018 use σ = 0.1 of the action range; SB3's default is none).
     from stable_baselines3.common.noise import NormalActionNoise
@@ -260,7 +260,7 @@ def make_model(cfg: dict, env, tensorboard_dir: str | None):
     n_act = env.action_space.shape[0]
     sigma = float(cfg.get("action_noise_std", 0.1))
     noise = NormalActionNoise(mean=np.zeros(n_act), sigma=sigma * np.ones(n_act))
-    return TD3("MlpPolicy", env, action_noise=noise, **common)
+    return LabTD3("MlpPolicy", env, action_noise=noise, **common)
 
 
 def build_callback(cfg: dict, out: Path, total: int, start_steps: int,
@@ -306,7 +306,8 @@ def build_callback(cfg: dict, out: Path, total: int, start_steps: int,
                 eta = (total - steps) / max(rate, 1e-9)
                 mean = np.mean(self.rewards) if self.rewards else float("nan")
                 # The share of demonstrations the Q filter (bc_q_filter) kept last step.
-                kept = getattr(self.model.actor.optimizer, "kept_fraction", float("nan"))
+                regulariser = getattr(self.model, "regulariser", None)
+                kept = regulariser.kept_fraction if regulariser else float("nan")
                 sys.stderr.write(f"[{cfg['name']}] {steps}/{total} env steps "
                                  f"({100 * steps / total:.1f}%) {rate:.0f} steps/s "
                                  f"ETA {eta / 60:.1f} min  reward(100) {mean:.1f}"
@@ -390,6 +391,8 @@ def train(cfg: dict, out: Path, resume: bool = False) -> Path:
         import torch
 
         torch.set_num_threads(max(1, cfg["torch_threads"]))  # as make_model does
+        from learning.algorithms import algorithm
+
         model = algorithm(cfg["algo"]).load(ckpt, env=env, device="cpu")
         model.load_replay_buffer(out / "replay_buffer.pkl")
         ckpt_info = json.loads((out / "checkpoint.json").read_text())
@@ -440,7 +443,7 @@ def train(cfg: dict, out: Path, resume: bool = False) -> Path:
     wall = prior_wall + time.time() - t0
     model.save(out / "final_model.zip")
     steps = int(model.num_timesteps)  # < total_env_steps when max_wall_time_s stopped it
-    meta = run_meta(cfg, cfg, steps, int(model._n_updates), wall, commit, extra)
+    meta = run_meta(cfg, cfg, steps, model.gradient_steps_done, wall, commit, extra)
     if normalizer is not None:  # beside final_model.zip; NORMALIZER_FILE stays the checkpoint's
         normalizer.save(out / f"final_{NORMALIZER_FILE}")
     export(model, out / "policy.safetensors", meta, normalizer)
@@ -481,17 +484,11 @@ def _progress_until(run_dir: Path, steps: int) -> str:
                        if i == 0 or int(line.split(",")[0]) <= steps)
 
 
-def algorithm(name: str):
-    """The SB3 class of a config's ``algo`` (tqc, sac or td3)."""
-    from sb3_contrib import TQC
-    from stable_baselines3 import SAC, TD3
-
-    return {"tqc": TQC, "sac": SAC, "td3": TD3}[name]
-
-
 def export_checkpoint(cfg: dict, run_dir: Path) -> None:
     """Export a run's latest checkpoint as if training had stopped there (meta.json +
     policy.safetensors), e.g. when the wall-time budget ends before total_env_steps."""
+    from learning.algorithms import algorithm
+
     model = algorithm(cfg["algo"]).load(run_dir / "checkpoint.zip", device="cpu")
     normalizer = None
     if cfg.get("normalize_observations"):
@@ -503,7 +500,7 @@ def export_checkpoint(cfg: dict, run_dir: Path) -> None:
     steps = int(ckpt_info["env_steps"])
     (run_dir / "progress.csv").write_text(_progress_until(run_dir, steps))
     # wall time summed over resumes, as meta.json's
-    meta = {**_stopped_run_meta(cfg, run_dir, steps, int(model._n_updates),
+    meta = {**_stopped_run_meta(cfg, run_dir, steps, model.gradient_steps_done,
                                 float(ckpt_info["wall_time_s"])),
             "stopped_at_checkpoint": True}
     export(model, run_dir / "policy.safetensors", meta, normalizer)

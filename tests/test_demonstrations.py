@@ -83,7 +83,13 @@ def _clone_mse(model, obs, act) -> float:
         return float(th.mean((th.tanh(mean) - th.as_tensor(act)) ** 2))
 
 
-def test_regularised_optimizer_freezes_then_pulls_towards_the_demonstrations():
+def hook(optimizer, regulariser, env_steps):
+    """The regulariser's hooks on ``optimizer``, as learning.algorithms registers them."""
+    optimizer.register_step_pre_hook(lambda o, a, k: regulariser.before_step(o, env_steps))
+    optimizer.register_step_post_hook(lambda o, a, k: regulariser.after_step(o))
+
+
+def test_the_regulariser_pulls_the_actor_towards_the_demonstrations():
     import torch as th
 
     cfg = dm.DemoConfig(**DEMO_BLOCK)
@@ -100,14 +106,10 @@ def test_regularised_optimizer_freezes_then_pulls_towards_the_demonstrations():
 
     actor = Actor()
     demos = dm.collect(SHORT, 2, 1, seed=3)
-    clock = {"t": 0}
-    opt = dm.DemoRegularisedOptimizer(th.optim.SGD(actor.parameters(), lr=0.1), actor,
-                                      demos.pairs(), cfg, lambda: clock["t"], seed=0)
-    w0 = actor.mu.weight.detach().clone()
-    opt.zero_grad()
-    opt.step()  # frozen: no update even with the regulariser's weight ahead
-    assert th.equal(actor.mu.weight, w0)
-    clock["t"] = 150
+    reg = dm.ActorRegulariser(actor, demos.pairs(), cfg, seed=0)
+    assert reg.frozen(99) and not reg.frozen(100)
+    opt = th.optim.SGD(actor.parameters(), lr=0.1)
+    hook(opt, reg, 150)
     obs, act = (th.as_tensor(x) for x in demos.pairs())
 
     def clone_mse():
@@ -119,8 +121,34 @@ def test_regularised_optimizer_freezes_then_pulls_towards_the_demonstrations():
         opt.zero_grad()  # no RL loss: the step is the regulariser's gradient alone
         opt.step()
     assert clone_mse() < 0.5 * loss_before
-    assert opt.param_groups is opt.inner.param_groups
-    assert opt.state_dict() == opt.inner.state_dict()
+
+
+def test_tqc_trains_only_its_critics_while_the_actor_is_frozen():
+    """learning.algorithms.LabTQC with a regulariser: frozen, the actor's weights and its
+    optimizer's state stay as they were while the critics learn; released, it moves.
+    Its count of gradient steps is SB3's own."""
+    import torch as th
+
+    from learning.env import AUVVecEnv
+
+    config = train.merged(train.resolve_bases("results/ablation/v2_hp.yaml"), {
+        "n_envs": 2, "gradient_steps": 1, "batch_size": 32, "buffer_size": 5000,
+        "net_arch": [16, 16], "n_quantiles": 5, "learning_starts": 0})
+    for frozen_until, actor_moves in ((10_000, False), (0, True)):
+        env = AUVVecEnv(2, EnvConfig(**{**config["env"], "episode_steps": 40}), seed=0)
+        model = train.make_model(config, env, None)
+        demos = dm.collect(SHORT, 2, 1, seed=3)
+        dm.regularise_actor(model, demos.pairs(), dm.DemoConfig(
+            **{**DEMO_BLOCK, "actor_frozen_env_steps": frozen_until}), seed=0)
+        actor0 = [p.detach().clone() for p in model.actor.parameters()]
+        critic0 = [p.detach().clone() for p in model.critic.parameters()]
+        model.learn(total_timesteps=120)
+        same = all(th.equal(a, b) for a, b in zip(actor0, model.actor.parameters()))
+        assert same != actor_moves
+        assert (len(model.actor.optimizer.state) > 0) == actor_moves
+        assert not all(th.equal(a, b) for a, b in zip(critic0, model.critic.parameters()))
+        assert model.gradient_steps_done == model._n_updates > 0
+        assert all(p.requires_grad for p in model.actor.parameters())
 
 
 def test_saturation_hinge_acts_only_on_saturated_commands_short_of_atanh_098():
@@ -211,8 +239,8 @@ def test_actor_learning_rate_scale_shrinks_the_step_and_leaves_the_schedule_alon
         cfg = dm.DemoConfig(**{**DEMO_BLOCK, "actor_frozen_env_steps": 0, "bc_weight": 0.0,
                                "actor_learning_rate_scale": scale})
         demos = dm.collect(SHORT, 1, 1, seed=0)
-        opt = dm.DemoRegularisedOptimizer(th.optim.SGD(lin.parameters(), lr=0.1), lin,
-                                          demos.pairs(), cfg, lambda: 10, seed=0)
+        opt = th.optim.SGD(lin.parameters(), lr=0.1)
+        hook(opt, dm.ActorRegulariser(lin, demos.pairs(), cfg, seed=0), 10)
         opt.zero_grad()
         lin(th.ones(1, 3)).sum().backward()
         opt.step()
@@ -301,18 +329,16 @@ def test_q_filter_keeps_the_pull_only_where_the_critics_prefer_the_demonstration
     cfg = dm.DemoConfig(**DEMO_BLOCK, bc_q_filter=True)
     pairs = (obs.numpy(), demo.numpy())
     for critic in (tqc_critic, sac_critic):
-        opt = dm.DemoRegularisedOptimizer(th.optim.SGD(actor.parameters(), lr=0.1), actor,
-                                          pairs, cfg, lambda: 150, seed=0, critic=critic)
-        assert opt.q_filter(obs, demo).tolist() == [1.0] * 4 + [0.0] * 2
-        assert opt.kept_fraction == pytest.approx(4 / 6)
+        reg = dm.ActorRegulariser(actor, pairs, cfg, seed=0, critic=critic)
+        assert reg.q_filter(obs, demo).tolist() == [1.0] * 4 + [0.0] * 2
+        assert reg.kept_fraction == pytest.approx(4 / 6)
     # Rows the filter drops add nothing to the loss.
     rows = th.tensor([1.0] * 4 + [0.0] * 2)
     with th.no_grad():
         assert float(dm._bc_loss(actor, obs, demo, None, 0.0, rows)) == pytest.approx(
             float(th.sum((actor(obs) - demo)[:4] ** 2) / demo.numel()))
     with pytest.raises(ValueError, match="critic"):
-        dm.DemoRegularisedOptimizer(th.optim.SGD(actor.parameters(), lr=0.1), actor, pairs,
-                                    cfg, lambda: 150, seed=0)
+        dm.ActorRegulariser(actor, pairs, cfg, seed=0)
     with pytest.raises(ConfigError, match="demonstrations.bc_q_filter"):
         dm.DemoConfig.from_config({**DEMO_BLOCK, "bc_q_filter": "yes"}, Checker("x.yaml"))
     assert dm.DemoConfig.from_config({**DEMO_BLOCK, "bc_q_filter": True},

@@ -143,7 +143,7 @@ def test_a_snapshot_ships_as_if_training_had_stopped_there(tmp_path, capsys):
     time and gradient steps (those of the checkpoint written with it), and the curve up to N."""
     import json
 
-    from sb3_contrib import TQC
+    from learning.algorithms import LabTQC
 
     from learning import train
 
@@ -164,7 +164,8 @@ def test_a_snapshot_ships_as_if_training_had_stopped_there(tmp_path, capsys):
     run_start = json.loads((out / "run_start.json").read_text())
     assert meta["git_commit"] == run_start["git_commit"]
     assert meta["wall_time_s"] == ckpt["wall_time_s"]
-    assert meta["gradient_steps"] == TQC.load(out / "checkpoint.zip", device="cpu")._n_updates
+    model = LabTQC.load(out / "checkpoint.zip", device="cpu")
+    assert meta["gradient_steps"] == model.gradient_steps_done == model._n_updates  # SB3's count
     obs = np.random.default_rng(3).uniform(-1, 1, (100, 20))
     snap = MLPPolicy.load(train.snapshot_file(out, n))
     np.testing.assert_array_equal(shipped(obs), snap(obs))
