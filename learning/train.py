@@ -30,6 +30,7 @@ from collections import deque
 from pathlib import Path
 
 import numpy as np
+from stable_baselines3.common.callbacks import BaseCallback
 
 from auvstack import RUNS_DIR
 from auvstack.cli import OneLineArgumentParser, run_main
@@ -104,6 +105,49 @@ def apply_overrides(cfg: dict, overrides: list[str], source: str = "--set") -> d
     return cfg
 
 
+def _check_numbers(raw: dict, c: Checker) -> None:
+    for k in ("seed", "n_envs", "total_env_steps", "gradient_steps", "batch_size",
+              "buffer_size", "learning_starts", "torch_threads", "checkpoint_every", "log_every"):
+        c.integer(raw[k], k)  # rejects booleans, which are ints to Python
+    for k in ("learning_rate", "gamma", "tau"):
+        c.number(raw[k], k, positive=True)
+    for k in ("action_noise_std", "max_wall_time_s", "learning_rate_final"):
+        if k in raw:
+            c.number(raw[k], k, positive=True)
+
+
+def _check_net_arch(arch, c: Checker) -> None:
+    """A list: actor and critics alike; {pi: [...], qf: [...]}: SB3's separate widths."""
+    def widths(value) -> bool:
+        return isinstance(value, list) and all(
+            isinstance(x, int) and not isinstance(x, bool) and x > 0 for x in value)
+
+    if not (widths(arch) or (isinstance(arch, dict) and set(arch) == {"pi", "qf"}
+                             and widths(arch["pi"]) and widths(arch["qf"]))):
+        c.fail("net_arch", "must be a list of positive layer widths, or {pi: [...], qf: "
+                           "[...]} for the actor's and the critics' own")
+
+
+def _check_env(env: dict, c: Checker) -> None:
+    """Each ``env:`` key as ``EnvConfig`` validates it, named ``env.<key>`` on failure."""
+    c.keys(env, "env", set(), _ENV_KEYS)
+    for key, value in env.items():
+        if key == "vehicle":
+            from auvstack.vehicle import load_vehicle
+
+            try:
+                load_vehicle(value)
+            except ConfigError as err:
+                c.fail("env.vehicle", str(err))
+            continue
+        try:
+            EnvConfig(**{key: value}).validate()
+        except (ValueError, TypeError) as err:
+            c.fail(f"env.{key}", str(err))
+    if "domain_randomization" in env:
+        c.boolean(env["domain_randomization"], "env.domain_randomization")
+
+
 def load_config(path: str, overrides: list[str] = ()) -> dict:
     """A training config, its ``base:`` chain and ``overrides`` applied, checked; every
     problem is a one-line ConfigError naming the file (or ``--set``) and the key."""
@@ -118,40 +162,9 @@ def load_config(path: str, overrides: list[str] = ()) -> dict:
         if raw["algo"] == "td3":
             c.fail("target_entropy", "works with algo tqc or sac (TD3 has no entropy term)")
         c.number(raw["target_entropy"], "target_entropy")
-    for k in ("seed", "n_envs", "total_env_steps", "gradient_steps", "batch_size",
-              "buffer_size", "learning_starts", "torch_threads", "checkpoint_every", "log_every"):
-        c.integer(raw[k], k)  # rejects booleans, which are ints to Python
-    for k in ("learning_rate", "gamma", "tau"):
-        c.number(raw[k], k, positive=True)
-    for k in ("action_noise_std", "max_wall_time_s", "learning_rate_final"):
-        if k in raw:
-            c.number(raw[k], k, positive=True)
-    def widths(value) -> bool:
-        return isinstance(value, list) and all(
-            isinstance(x, int) and not isinstance(x, bool) and x > 0 for x in value)
-
-    arch = raw["net_arch"]
-    # a list: actor and critics alike; {pi: [...], qf: [...]}: SB3's separate widths
-    if not (widths(arch) or (isinstance(arch, dict) and set(arch) == {"pi", "qf"}
-                             and widths(arch["pi"]) and widths(arch["qf"]))):
-        c.fail("net_arch", "must be a list of positive layer widths, or {pi: [...], qf: "
-                           "[...]} for the actor's and the critics' own")
-    c.keys(raw["env"], "env", set(), _ENV_KEYS)
-    for key, value in raw["env"].items():
-        if key == "vehicle":
-            from auvstack.vehicle import load_vehicle
-
-            try:
-                load_vehicle(value)
-            except ConfigError as err:
-                c.fail("env.vehicle", str(err))
-            continue
-        try:
-            EnvConfig(**{key: value}).validate()
-        except (ValueError, TypeError) as err:
-            c.fail(f"env.{key}", str(err))
-    if "domain_randomization" in raw["env"]:
-        c.boolean(raw["env"]["domain_randomization"], "env.domain_randomization")
+    _check_numbers(raw, c)
+    _check_net_arch(raw["net_arch"], c)
+    _check_env(raw["env"], c)
     c.boolean(raw.get("normalize_observations", False), "normalize_observations")
     if "init_from" in raw:
         c.repo_file(raw["init_from"], "init_from", ROOT, "an SB3 checkpoint .zip")
@@ -263,84 +276,104 @@ def make_model(cfg: dict, env, tensorboard_dir: str | None):
     return LabTD3("MlpPolicy", env, action_noise=noise, **common)
 
 
+PROGRESS_COLUMNS = ["env_steps", "wall_s", "episodes", "ep_reward_mean100", "ep_reward_last",
+                    "critic_loss", "actor_loss", "ent_coef"]
+
+
+class ProgressCSV(BaseCallback):
+    """The run's SB3 callback: episode rewards and losses to ``progress.csv``, a progress
+    line with an ETA every ``log_every`` env steps, a checkpoint (model, replay buffer,
+    snapshot) every ``checkpoint_every``, and the stop at ``max_wall_time_s``."""
+
+    def __init__(self, cfg: dict, out: Path, total: int, start_steps: int,
+                 prior_wall_s: float = 0.0, normalizer=None):
+        super().__init__()
+        self.cfg, self.out, self.total, self.start_steps = cfg, out, total, start_steps
+        self.prior_wall_s, self.normalizer = prior_wall_s, normalizer
+        self.rewards = deque(maxlen=100)
+        self.t0 = time.time()
+        self.last_log = 0
+        self.last_ckpt = start_steps
+        path = out / "progress.csv"
+        new = not path.exists()
+        self.file = path.open("a", newline="")
+        self.writer = csv.writer(self.file)
+        if new:
+            self.writer.writerow(PROGRESS_COLUMNS)
+        self.episodes = 0
+
+    def wall_s(self) -> float:
+        """Wall time summed over resumes, so that meta.json reports the whole run."""
+        return self.prior_wall_s + time.time() - self.t0
+
+    def _on_step(self) -> bool:
+        cfg = self.cfg
+        self.log_finished_episodes()
+        steps = self.num_timesteps
+        if steps - self.last_log >= cfg["log_every"]:
+            self.last_log = steps
+            self.print_progress(steps)
+        if cfg["checkpoint_every"] and steps - self.last_ckpt >= cfg["checkpoint_every"]:
+            self.last_ckpt = steps
+            self.checkpoint(steps)
+        budget = cfg.get("max_wall_time_s")
+        if budget and self.wall_s() >= budget:
+            sys.stderr.write(f"[{cfg['name']}] wall-time budget {budget:.0f} s reached at "
+                             f"{steps} env steps: stopping\n")
+            return False
+        return True
+
+    def log_finished_episodes(self) -> None:
+        for info in self.locals.get("infos", []):
+            ep = info.get("episode")
+            if not ep:
+                continue
+            self.rewards.append(ep["r"])
+            self.episodes += 1
+            vals = self.model.logger.name_to_value
+            self.writer.writerow([
+                self.num_timesteps, round(time.time() - self.t0, 1), self.episodes,
+                float(np.mean(self.rewards)), ep["r"], vals.get("train/critic_loss", ""),
+                vals.get("train/actor_loss", ""), vals.get("train/ent_coef", "")])
+
+    def print_progress(self, steps: int) -> None:
+        self.file.flush()
+        rate = (steps - self.start_steps) / max(1e-9, time.time() - self.t0)
+        eta = (self.total - steps) / max(rate, 1e-9)
+        mean = np.mean(self.rewards) if self.rewards else float("nan")
+        # The share of demonstrations the Q filter (bc_q_filter) kept last step.
+        regulariser = getattr(self.model, "regulariser", None)
+        kept = regulariser.kept_fraction if regulariser else float("nan")
+        sys.stderr.write(f"[{self.cfg['name']}] {steps}/{self.total} env steps "
+                         f"({100 * steps / self.total:.1f}%) {rate:.0f} steps/s "
+                         f"ETA {eta / 60:.1f} min  reward(100) {mean:.1f}"
+                         + (f"  Q filter kept {100 * kept:.0f} %" if kept == kept else "")
+                         + "\n")
+        sys.stderr.flush()
+
+    def checkpoint(self, steps: int) -> None:
+        out = self.out
+        self.model.save(out / "checkpoint.zip")
+        self.model.save_replay_buffer(out / "replay_buffer.pkl")
+        if self.normalizer is not None:
+            self.normalizer.save(out / NORMALIZER_FILE)
+        wall_s = round(self.wall_s(), 1)
+        # No commit here: the run's commit lives in RUN_START_FILE only.
+        (out / "checkpoint.json").write_text(json.dumps({
+            "env_steps": steps, "wall_time_s": wall_s}))
+        # A weights-only snapshot per checkpoint: the learning curve on the 729 grid
+        # (wall time to beat the PID) is measured from these.
+        export(self.model, snapshot_file(out, steps),
+               {"name": self.cfg["name"], "env_steps": steps, "wall_time_s": wall_s},
+               self.normalizer)
+
+    def _on_training_end(self) -> None:
+        self.file.close()
+
+
 def build_callback(cfg: dict, out: Path, total: int, start_steps: int,
-                   prior_wall_s: float = 0.0, normalizer=None):
-    from stable_baselines3.common.callbacks import BaseCallback
-
-    class ProgressCSV(BaseCallback):
-        """Episode rewards and losses to CSV; checkpoints; a progress line with ETA."""
-
-        def __init__(self):
-            super().__init__()
-            self.rewards = deque(maxlen=100)
-            self.t0 = time.time()
-            self.last_log = 0
-            self.last_ckpt = start_steps
-            path = out / "progress.csv"
-            new = not path.exists()
-            self.file = path.open("a", newline="")
-            self.writer = csv.writer(self.file)
-            if new:
-                self.writer.writerow(["env_steps", "wall_s", "episodes", "ep_reward_mean100",
-                                      "ep_reward_last", "critic_loss", "actor_loss", "ent_coef"])
-            self.episodes = 0
-
-        def _on_step(self) -> bool:
-            for info in self.locals.get("infos", []):
-                ep = info.get("episode")
-                if ep:
-                    self.rewards.append(ep["r"])
-                    self.episodes += 1
-                    last = ep["r"]
-                    vals = self.model.logger.name_to_value
-                    self.writer.writerow([
-                        self.num_timesteps, round(time.time() - self.t0, 1), self.episodes,
-                        float(np.mean(self.rewards)), last, vals.get("train/critic_loss", ""),
-                        vals.get("train/actor_loss", ""), vals.get("train/ent_coef", "")])
-            steps = self.num_timesteps
-            if steps - self.last_log >= cfg["log_every"]:
-                self.last_log = steps
-                self.file.flush()
-                done = steps - start_steps
-                rate = done / max(1e-9, time.time() - self.t0)
-                eta = (total - steps) / max(rate, 1e-9)
-                mean = np.mean(self.rewards) if self.rewards else float("nan")
-                # The share of demonstrations the Q filter (bc_q_filter) kept last step.
-                regulariser = getattr(self.model, "regulariser", None)
-                kept = regulariser.kept_fraction if regulariser else float("nan")
-                sys.stderr.write(f"[{cfg['name']}] {steps}/{total} env steps "
-                                 f"({100 * steps / total:.1f}%) {rate:.0f} steps/s "
-                                 f"ETA {eta / 60:.1f} min  reward(100) {mean:.1f}"
-                                 + (f"  Q filter kept {100 * kept:.0f} %" if kept == kept
-                                    else "") + "\n")
-                sys.stderr.flush()
-            if cfg["checkpoint_every"] and steps - self.last_ckpt >= cfg["checkpoint_every"]:
-                self.last_ckpt = steps
-                self.model.save(out / "checkpoint.zip")
-                self.model.save_replay_buffer(out / "replay_buffer.pkl")
-                if normalizer is not None:
-                    normalizer.save(out / NORMALIZER_FILE)
-                # Wall time summed over resumes, so that meta.json reports the whole run.
-                wall_s = round(prior_wall_s + time.time() - self.t0, 1)
-                # No commit here: the run's commit lives in RUN_START_FILE only.
-                (out / "checkpoint.json").write_text(json.dumps({
-                    "env_steps": steps, "wall_time_s": wall_s}))
-                # A weights-only snapshot per checkpoint: the learning curve on the 729
-                # grid (wall time to beat the PID) is measured from these.
-                export(self.model, snapshot_file(out, steps),
-                                     {"name": cfg["name"], "env_steps": steps,
-                                      "wall_time_s": wall_s}, normalizer)
-            budget = cfg.get("max_wall_time_s")
-            if budget and prior_wall_s + time.time() - self.t0 >= budget:
-                sys.stderr.write(f"[{cfg['name']}] wall-time budget {budget:.0f} s reached at "
-                                 f"{steps} env steps: stopping\n")
-                return False
-            return True
-
-        def _on_training_end(self) -> None:
-            self.file.close()
-
-    return ProgressCSV()
+                   prior_wall_s: float = 0.0, normalizer=None) -> ProgressCSV:
+    return ProgressCSV(cfg, out, total, start_steps, prior_wall_s, normalizer)
 
 
 RUN_START_FILE = "run_start.json"  # the commit and seeding record a resume carries over
@@ -361,80 +394,109 @@ def run_start_record(run_dir: Path) -> tuple[str, dict]:
     return first["git_commit"], extra
 
 
+def make_env(cfg: dict, out: Path, resume: bool):
+    """The run's batched env, behind VecNormalize with ``normalize_observations`` (its
+    statistics resumed from the run folder); returns (env, normalizer or None)."""
+    env = AUVVecEnv(cfg["n_envs"], EnvConfig(**cfg["env"]), seed=cfg["seed"])
+    env.seed(cfg["seed"])
+    if not cfg.get("normalize_observations"):
+        return env, None
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    saved = out / NORMALIZER_FILE
+    if resume and saved.exists():
+        normalizer = VecNormalize.load(str(saved), env)
+    else:
+        # Running mean/std of the observation only; the reward stays the paper's.
+        normalizer = VecNormalize(env, norm_obs=True, norm_reward=False, clip_obs=10.0,
+                                  gamma=cfg["gamma"])
+    return normalizer, normalizer
+
+
+def load_or_make_model(cfg: dict, env, out: Path, resume: bool):
+    """(model, env steps done, wall time done): the run's checkpoint with its replay
+    buffer when resuming one, else a new model."""
+    ckpt = out / "checkpoint.zip"
+    if not (resume and ckpt.exists()):
+        try:
+            import tensorboard  # noqa: F401
+
+            tensorboard_dir = str(out / "tb")
+        except ImportError:
+            tensorboard_dir = None
+        return make_model(cfg, env, tensorboard_dir), 0, 0.0
+    import torch
+
+    from learning.algorithms import algorithm
+
+    torch.set_num_threads(max(1, cfg["torch_threads"]))  # as make_model does
+    model = algorithm(cfg["algo"]).load(ckpt, env=env, device="cpu")
+    model.load_replay_buffer(out / "replay_buffer.pkl")
+    ckpt_info = json.loads((out / "checkpoint.json").read_text())
+    start = int(ckpt_info["env_steps"])
+    sys.stderr.write(f"resuming {cfg['name']} from {start} env steps\n")
+    return model, start, float(ckpt_info.get("wall_time_s", 0.0))
+
+
+def seed_from_demonstrations(cfg: dict, model, out: Path, resume: bool) -> dict | None:
+    """The ``demonstrations:`` block (learning.demonstrations): seed the replay buffer and
+    the actor (not when resuming: the buffer holds them), then regularise the actor with
+    the pairs. Returns the seeding record for meta.json (None when resuming)."""
+    from learning import demonstrations
+
+    t0 = time.time()
+    demo_cfg = demonstrations.DemoConfig(**cfg["demonstrations"])
+    pairs_file = out / "demonstrations.npz"
+    record = None
+    if resume:
+        pairs = demonstrations.load_pairs(pairs_file)
+    else:
+        def log(msg):
+            sys.stderr.write(f"[{cfg['name']}] {msg}\n")
+
+        demos, record = demonstrations.seed_actor(model, EnvConfig(**cfg["env"]), demo_cfg,
+                                                  cfg["seed"], log)
+        demonstrations.save(demos, pairs_file)
+        pairs = demos.pairs()
+        record["wall_time_s"] = round(time.time() - t0, 1)
+    demonstrations.regularise_actor(model, pairs, demo_cfg, cfg["seed"])
+    return record
+
+
+def record_run_start(out: Path, resume: bool, commit: str, start: int, extra: dict
+                     ) -> tuple[str, dict]:
+    """Write RUN_START_FILE (a resume appends itself to the first start's record);
+    returns the commit the run started from and what meta.json holds besides the
+    configuration."""
+    run_start = out / RUN_START_FILE
+    if not (resume and run_start.exists()):
+        run_start.write_text(json.dumps({"git_commit": commit, "extra": extra}))
+        return commit, extra
+    # meta.json describes the whole run: the commit it started from and its seeding
+    # record, with each resume's own commit listed after.
+    first_commit, first_extra = run_start_record(out)
+    resumes = [*first_extra.pop("resumes", []), {"env_steps": start, "git_commit": commit}]
+    run_start.write_text(json.dumps({"git_commit": first_commit, "extra": first_extra,
+                                     "resumes": resumes}))
+    return first_commit, {**first_extra, **extra, "resumes": resumes}
+
+
 def train(cfg: dict, out: Path, resume: bool = False) -> Path:
     """Train (or with ``resume`` continue) the run of ``cfg`` into ``out``; returns ``out``."""
     commit = git_commit()  # the code this run trains with, not the checkout at its end
     out.mkdir(parents=True, exist_ok=True)
-    env_cfg = EnvConfig(**cfg["env"])
-    env = AUVVecEnv(cfg["n_envs"], env_cfg, seed=cfg["seed"])
-    env.seed(cfg["seed"])
-    normalizer = None
-    if cfg.get("normalize_observations"):
-        from stable_baselines3.common.vec_env import VecNormalize
-
-        saved = out / NORMALIZER_FILE
-        if resume and saved.exists():
-            env = normalizer = VecNormalize.load(str(saved), env)
-        else:
-            # Running mean/std of the observation only; the reward stays the paper's.
-            env = normalizer = VecNormalize(env, norm_obs=True, norm_reward=False,
-                                            clip_obs=10.0, gamma=cfg["gamma"])
-    try:
-        import tensorboard  # noqa: F401
-
-        tb = str(out / "tb")
-    except ImportError:
-        tb = None
-    start, prior_wall = 0, 0.0
-    ckpt = out / "checkpoint.zip"
-    if resume and ckpt.exists():
-        import torch
-
-        torch.set_num_threads(max(1, cfg["torch_threads"]))  # as make_model does
-        from learning.algorithms import algorithm
-
-        model = algorithm(cfg["algo"]).load(ckpt, env=env, device="cpu")
-        model.load_replay_buffer(out / "replay_buffer.pkl")
-        ckpt_info = json.loads((out / "checkpoint.json").read_text())
-        start = int(ckpt_info["env_steps"])
-        prior_wall = float(ckpt_info.get("wall_time_s", 0.0))
-        sys.stderr.write(f"resuming {cfg['name']} from {start} env steps\n")
-    else:
-        model = make_model(cfg, env, tb)
+    env, normalizer = make_env(cfg, out, resume)
+    model, start, prior_wall = load_or_make_model(cfg, env, out, resume)
     extra = {}
     if "init_from" in cfg:  # a resumed run already holds the networks it started from
         extra = ({"init_from": cfg["init_from"]} if resume
                  else init_from(model, cfg, normalizer))
     t0 = time.time()
     if "demonstrations" in cfg:
-        from learning import demonstrations
-
-        demo_cfg = demonstrations.DemoConfig(**cfg["demonstrations"])
-        pairs_file = out / "demonstrations.npz"
-        if resume:  # the replay buffer already holds them; the regulariser needs the pairs
-            pairs = demonstrations.load_pairs(pairs_file)
-        else:
-            def log(msg):
-                sys.stderr.write(f"[{cfg['name']}] {msg}\n")
-
-            demos, extra["demonstrations"] = demonstrations.seed_actor(
-                model, env_cfg, demo_cfg, cfg["seed"], log)
-            demonstrations.save(demos, pairs_file)
-            pairs = demos.pairs()
-            extra["demonstrations"]["wall_time_s"] = round(time.time() - t0, 1)
-        demonstrations.regularise_actor(model, pairs, demo_cfg, cfg["seed"])
-    run_start = out / RUN_START_FILE
-    if resume and run_start.exists():
-        # meta.json describes the whole run: the commit it started from and its seeding
-        # record, with each resume's own commit listed after.
-        commit, first_extra = run_start_record(out)
-        resumes = [*first_extra.pop("resumes", []),
-                   {"env_steps": start, "git_commit": git_commit()}]
-        run_start.write_text(json.dumps({"git_commit": commit, "extra": first_extra,
-                                         "resumes": resumes}))
-        extra = {**first_extra, **extra, "resumes": resumes}
-    else:
-        run_start.write_text(json.dumps({"git_commit": commit, "extra": extra}))
+        record = seed_from_demonstrations(cfg, model, out, resume)
+        if record is not None:
+            extra["demonstrations"] = record
+    commit, extra = record_run_start(out, resume, commit, start, extra)
     total = cfg["total_env_steps"]
     model.learn(total_timesteps=total - start,
                 callback=build_callback(cfg, out, total, start,
