@@ -38,8 +38,14 @@ from auvstack.rotations import euler_to_quat, quat_multiply, quat_to_rotmat
 from auvstack.vehicle import load_vehicle
 from controller_node import task
 from controller_node.controllers import load_controller
-from evaluation.rollout import (GRID_SCALE, Trajectories, evaluate, rollout, rollout_poses,
-                                vehicle_grid)
+from evaluation.rollout import (
+    GRID_SCALE,
+    Trajectories,
+    evaluate,
+    rollout,
+    rollout_poses,
+    vehicle_grid,
+)
 from power_monitor.model import PowerModel
 
 GOALS_SEED = 7

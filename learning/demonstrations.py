@@ -150,7 +150,8 @@ class Demonstrations:
 
     def pairs(self) -> tuple[np.ndarray, np.ndarray]:
         """(observation, PID action) rows for behaviour cloning."""
-        return (self.obs.reshape(-1, self.obs.shape[-1]), self.expert_action.reshape(-1, task.ACT_DIM))
+        return (self.obs.reshape(-1, self.obs.shape[-1]),
+                self.expert_action.reshape(-1, task.ACT_DIM))
 
     def episode_returns(self) -> np.ndarray:
         """Return of every episode (episodes × envs values)."""

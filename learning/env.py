@@ -22,7 +22,6 @@ from auvstack.vehicle import Vehicle, load_vehicle
 from controller_node import task
 from sim_node import core
 
-
 DEFAULT_RANDOMIZATION = {"mass": 0.1, "buoyancy": 0.01, "damping": 0.2, "thrust": 0.15,
                          "current": 0.0, "failed_thruster": 0.0}
 

@@ -31,8 +31,8 @@ from pathlib import Path
 
 import numpy as np
 
-from auvstack.vehicle import load_vehicle
 from auvstack import REPO_ROOT
+from auvstack.vehicle import load_vehicle
 from controller_node.pid import PIDGains, load_gains, save_gains, tuned_gains_path
 from learning import CONFIG_DIR
 
@@ -63,7 +63,8 @@ def stiff_gains(tuned: PIDGains, inner_angular: float = INNER_ANGULAR_KP_KD,
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = argparse.ArgumentParser(description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--vehicle", default="mola", help="mola, bluerov2_heavy or PATH.yaml")
     p.add_argument("--out", default=None,
                    help="the gains file (default learning/config/pid_demo_hp[_<vehicle>].yaml)")
@@ -75,7 +76,7 @@ def main(argv=None) -> int:
     from pid_speed_limit import metric_cells  # the same table cells as its ν_max table
 
     from controller_node.controllers import PIDController
-    from evaluation.rollout import evaluate, vehicle_grid, rollout
+    from evaluation.rollout import evaluate, rollout, vehicle_grid
     from power_monitor.model import PowerModel
 
     vehicle = load_vehicle(args.vehicle)

@@ -143,10 +143,11 @@ def test_tqc_trains_only_its_critics_while_the_actor_is_frozen():
         actor0 = [p.detach().clone() for p in model.actor.parameters()]
         critic0 = [p.detach().clone() for p in model.critic.parameters()]
         model.learn(total_timesteps=120)
-        same = all(th.equal(a, b) for a, b in zip(actor0, model.actor.parameters()))
+        same = all(th.equal(a, b) for a, b in zip(actor0, model.actor.parameters(), strict=True))
         assert same != actor_moves
         assert (len(model.actor.optimizer.state) > 0) == actor_moves
-        assert not all(th.equal(a, b) for a, b in zip(critic0, model.critic.parameters()))
+        critic = model.critic.parameters()
+        assert not all(th.equal(a, b) for a, b in zip(critic0, critic, strict=True))
         assert model.gradient_steps_done == model._n_updates > 0
         assert all(p.requires_grad for p in model.actor.parameters())
 

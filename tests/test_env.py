@@ -143,9 +143,8 @@ def test_a_snapshot_ships_as_if_training_had_stopped_there(tmp_path, capsys):
     time and gradient steps (those of the checkpoint written with it), and the curve up to N."""
     import json
 
-    from learning.algorithms import LabTQC
-
     from learning import train
+    from learning.algorithms import LabTQC
 
     path = tmp_path / "cfg.yaml"
     tiny_training_config(path, total_env_steps=2000, learning_starts=200,

@@ -7,8 +7,13 @@ from conftest import run_cli
 
 from auvstack.errors import ConfigError
 from auvstack.vehicle import load_vehicle
-from controller_node.controllers import (POLICY_NAMES, SHIPPED_POLICIES, load_controller,
-                                         shipped_policy_path, trained_for)
+from controller_node.controllers import (
+    POLICY_NAMES,
+    SHIPPED_POLICIES,
+    load_controller,
+    shipped_policy_path,
+    trained_for,
+)
 from controller_node.policy_export import MLPPolicy
 
 MOLA = load_vehicle("mola")
