@@ -112,10 +112,15 @@ def rollout_poses(controller, position: np.ndarray, quaternion: np.ndarray,
                   vehicle: Vehicle | None = None, params: core.Params | None = None,
                   steps: int = EPISODE_STEPS, goal=DEFAULT_GOAL_POSITION,
                   goal_quaternion=task.GOAL_QUATERNION,
-                  latency: Latency | None = None) -> Trajectories:
+                  latency: Latency | None = None, navigation=None) -> Trajectories:
     """Fly N vehicles from rest at ``position`` (N, 3), ``quaternion`` (N, 4) to ``goal``
     (3,) or (N, 3) with ``goal_quaternion`` (4,) or (N, 4), for ``steps`` control steps;
-    with ``latency``, each command reaches the thrusters late (``core.step``)."""
+    with ``latency``, each command reaches the thrusters late (``core.step``).
+
+    The controller sees the true state, or with ``navigation`` its estimate:
+    ``navigation(k, state, applied_pwm, params) -> (position, quaternion, nu)`` is called
+    at each t_k before the control step (``evaluation.dead_reckoning``), and the
+    estimated positions are kept in ``Trajectories.nav_position``."""
     vehicle = vehicle or load_vehicle("mola")
     n = len(position)
     params = params or core.make_params(vehicle, n)
@@ -125,11 +130,17 @@ def rollout_poses(controller, position: np.ndarray, quaternion: np.ndarray,
     pos = np.empty((steps + 1, n, 3))
     quat = np.empty((steps + 1, n, 4))
     pwm_log = np.empty((steps, n, vehicle.num_thrusters))
+    nav_log = np.empty((steps, n, 3)) if navigation is not None else None
     pos[0], quat[0] = state.position, state.quaternion
     delays = latency.generator() if latency is not None else None
     applied = np.full((n, vehicle.num_thrusters), float(PWM_STOP))
     for k in range(steps):
-        pwm = controller.act(state.position, state.quaternion, state.nu, goal, goal_quaternion)
+        if navigation is None:
+            seen = (state.position, state.quaternion, state.nu)
+        else:
+            seen = navigation(k, state, applied, params)
+            nav_log[k] = seen[0]
+        pwm = controller.act(*seen, goal, goal_quaternion)
         pwm = np.clip(np.round(pwm), PWM_MIN, PWM_MAX)  # integer µs, as on the wire
         pwm_log[k] = pwm
         if delays is None:
@@ -139,7 +150,8 @@ def rollout_poses(controller, position: np.ndarray, quaternion: np.ndarray,
         applied = pwm
         pos[k + 1], quat[k + 1] = state.position, state.quaternion
     e_p, e_th = task.pose_error(pos, quat, goal, goal_quaternion)
-    return Trajectories(position=pos, quaternion=quat, pos_err=e_p, att_err=e_th, pwm=pwm_log)
+    return Trajectories(position=pos, quaternion=quat, pos_err=e_p, att_err=e_th, pwm=pwm_log,
+                        nav_position=nav_log)
 
 
 def evaluate(traj: Trajectories, power: PowerModel | None = None) -> metrics.EpisodeMetrics:
