@@ -37,7 +37,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from auvstack import REPO_ROOT, RUNS_DIR, auth
+from auvstack import REPO_ROOT, RUNS_DIR, auth, processes
 from auvstack.cli import OneLineArgumentParser, add_auth_argument, add_lcm_arguments, run_main
 from auvstack.config import Checker, load_yaml
 from auvstack.errors import ConfigError
@@ -153,9 +153,9 @@ class Child:
 
     def start(self) -> None:
         try:
-            self.proc = subprocess.Popen(self.cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                                         stdin=subprocess.DEVNULL, env=self.env, text=True,
-                                         bufsize=1, start_new_session=True, cwd=ROOT)
+            self.proc = processes.start(self.cmd, stdout=subprocess.PIPE,
+                                        stderr=subprocess.STDOUT, env=self.env, text=True,
+                                        bufsize=1, cwd=ROOT)
         except OSError as err:
             raise ConfigError(f"cannot start process '{self.spec.name}' ({self.cmd[0]}): "
                               f"{err.strerror}") from err
@@ -168,11 +168,8 @@ class Child:
                 sys.stdout.flush()
 
     def signal(self, sig) -> None:
-        if self.proc and self.proc.poll() is None:
-            try:
-                os.killpg(self.proc.pid, sig)
-            except ProcessLookupError:
-                pass
+        if self.proc is not None:
+            processes.signal_group(self.proc, sig)
 
 
 class Launcher:
@@ -209,19 +206,12 @@ class Launcher:
 
     def stop_all(self) -> None:
         # Stop in reverse start order so that the logger (first) records the others' end.
-        for child in reversed(self.children):
+        for child in self.children:
             child.expected_exit = True
-            child.signal(signal.SIGINT)
-        deadline = time.monotonic() + self.grace_s
-        for child in reversed(self.children):
-            if child.proc is None:
-                continue
-            try:
-                child.proc.wait(timeout=max(0.05, deadline - time.monotonic()))
-            except subprocess.TimeoutExpired:
-                self.say(f"process '{child.spec.name}' ignored SIGINT; killing it")
-                child.signal(signal.SIGKILL)
-                child.proc.wait()
+        started = [c for c in reversed(self.children) if c.proc is not None]
+        names = {id(c.proc): c.spec.name for c in started}
+        processes.stop([c.proc for c in started], self.grace_s, on_kill=lambda proc: self.say(
+            f"process '{names[id(proc)]}' ignored SIGINT; killing it"))
 
     def run(self) -> int:
         def on_signal(signum, frame):

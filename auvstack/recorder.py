@@ -39,6 +39,7 @@ import sys
 import time
 from pathlib import Path
 
+from auvstack import processes
 from auvstack.cli import OneLineArgumentParser, run_main
 from auvstack.errors import ConfigError
 from auvstack.lcmio import open_lcm, resolve_url
@@ -97,9 +98,7 @@ def recorder_command(url: str, path: str | Path, python: str = sys.executable) -
 def start_recorder(url: str, path: str | Path, **popen_kwargs) -> subprocess.Popen:
     """Start the recorder in its own process group (see ``stop_recorder``) and return
     once it is lcm-logger, i.e. subscribed, so that the first messages are not missed."""
-    popen_kwargs.setdefault("stdin", subprocess.DEVNULL)
-    proc = subprocess.Popen(recorder_command(url, path), start_new_session=True,
-                            **popen_kwargs)
+    proc = processes.start(recorder_command(url, path), **popen_kwargs)
     wait_until_logging(proc)
     return proc
 

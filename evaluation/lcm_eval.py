@@ -13,7 +13,6 @@ from __future__ import annotations
 import json
 import os
 import random
-import signal
 import subprocess
 import sys
 import time
@@ -24,6 +23,7 @@ import numpy as np
 
 from auvstack import EPISODE_STEPS, REPO_ROOT, RUNS_DIR, metrics
 from auvstack.cli import OneLineArgumentParser, run_main
+from auvstack.processes import ProcessGroup
 from auvstack.recorder import start_recorder
 from auvstack.vehicle import load_vehicle
 from controller_node import task
@@ -77,12 +77,14 @@ def run_controller(name: str, starts: np.ndarray, log_dir: Path) -> dict:
         [py, "-m", "power_monitor", "--lcm-url", url],
         [py, "-m", "controller_node", "--controller", name, "--clock", "sim", "--lcm-url", url],
     ]
-    # The recorder first and subscribed; own process groups, so that a signal reaches
-    # whatever each one started.
+    # The recorder first and subscribed, stopped last (lcm-logger flushes and closes its
+    # file on SIGINT).
     quiet = dict(cwd=ROOT, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    procs = [start_recorder(url, log, **quiet)]
-    procs += [subprocess.Popen(c, start_new_session=True, **quiet) for c in cmds]
+    group = ProcessGroup(grace_s=10.0)
     try:
+        group.add(start_recorder(url, log, **quiet))
+        for c in cmds:
+            group.start(c, **quiet)
         bus = Bus(url)
         rows = []
         t0 = time.perf_counter()
@@ -90,14 +92,7 @@ def run_controller(name: str, starts: np.ndarray, log_dir: Path) -> dict:
             rows.append(lcm_metrics(bus, s))
         wall = time.perf_counter() - t0
     finally:
-        for p in reversed(procs):
-            os.killpg(p.pid, signal.SIGINT)  # lcm-logger flushes and closes its file
-        for p in procs:
-            try:
-                p.wait(10)
-            except subprocess.TimeoutExpired:
-                os.killpg(p.pid, signal.SIGKILL)
-                p.wait()
+        group.stop_all(reverse=True)
     return {"metrics": rows, "wall_s": wall, "log": str(log)}
 
 

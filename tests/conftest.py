@@ -4,14 +4,13 @@ from __future__ import annotations
 
 import os
 import random
-import signal
 import subprocess
 import sys
-import time
 
 import pytest
 
 from auvstack import REPO_ROOT
+from auvstack.processes import ProcessGroup
 from auvstack.recorder import start_recorder
 
 ROOT = REPO_ROOT
@@ -42,47 +41,24 @@ def fresh_lcm_url() -> str:
     return f"udpm://{group}:{port}?ttl=0&recv_buf_size=4194304"
 
 
-class Procs:
-    """Starts node processes and makes sure none outlives the test."""
-
-    def __init__(self):
-        self.procs: list[subprocess.Popen] = []
+class Procs(ProcessGroup):
+    """Starts node processes and makes sure none outlives the test (the product's own
+    supervisor, auvstack.processes)."""
 
     def start(self, *args: str, stdout=subprocess.PIPE, stderr=subprocess.PIPE, **kw):
         env = dict(os.environ, PYTHONUNBUFFERED="1")
         env.update(kw.pop("env", {}))
-        p = subprocess.Popen([*args], stdout=stdout, stderr=stderr, cwd=kw.pop("cwd", ROOT),
-                             env=env, text=True, start_new_session=True, **kw)
-        self.procs.append(p)
-        return p
+        kw.setdefault("stdin", None)  # as subprocess.Popen: a test may pipe into a node
+        return super().start(args, stdout=stdout, stderr=stderr, cwd=kw.pop("cwd", ROOT),
+                             env=env, text=True, **kw)
 
     def python(self, *args: str, **kw):
         return self.start(PYTHON, *args, **kw)
 
     def record(self, url: str, path) -> subprocess.Popen:
         """The product's recorder: the real lcm-logger, at raised priority, subscribed."""
-        proc = start_recorder(url, path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                              cwd=ROOT, text=True)
-        self.procs.append(proc)
-        return proc
-
-    def stop_all(self):
-        for p in self.procs:
-            if p.poll() is None:
-                try:
-                    os.killpg(p.pid, signal.SIGINT)
-                except ProcessLookupError:
-                    pass
-        deadline = time.monotonic() + 5
-        for p in self.procs:
-            try:
-                p.wait(timeout=max(0.1, deadline - time.monotonic()))
-            except subprocess.TimeoutExpired:
-                try:
-                    os.killpg(p.pid, signal.SIGKILL)
-                except ProcessLookupError:
-                    pass
-                p.wait()
+        return self.add(start_recorder(url, path, stdout=subprocess.PIPE,
+                                       stderr=subprocess.PIPE, cwd=ROOT, text=True))
 
 
 @pytest.fixture
