@@ -71,8 +71,10 @@ def level_translation(traj, starts: np.ndarray) -> tuple[float, float, np.ndarra
 
 def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("controllers", nargs="*", default=["pid", "tqc-hp"])
-    parser.add_argument("--reward", choices=sorted(task.REWARDS), default="tqc-hp")
+    parser.add_argument("controllers", nargs="*", default=["pid", "tqc-hp"],
+                        help="pid, tqc-hp, tqc-ea or policy / gains paths (default pid tqc-hp)")
+    parser.add_argument("--reward", choices=sorted(task.REWARDS), default="tqc-hp",
+                        help="the reward weights (Table I) to score with")
     args = parser.parse_args(argv)
     weights = task.REWARDS[args.reward]
     vehicle = load_vehicle("mola")

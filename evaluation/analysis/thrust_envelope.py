@@ -61,7 +61,7 @@ def max_pure_force(configuration: np.ndarray, direction, thrust_min_n: float,
 
 def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--vehicle", default="mola")
+    parser.add_argument("--vehicle", default="mola", help="mola, bluerov2_heavy or PATH.yaml")
     args = parser.parse_args(argv)
     vehicle = load_vehicle(args.vehicle)
     inverse = t200.ThrustInverse.at_supply(vehicle.supply_voltage)
