@@ -144,6 +144,25 @@ def summary_table(results: dict[str, dict[str, dict]], all_cases: list[Case],
     return "\n".join(lines) + "\n"
 
 
+def group_metrics(name: str, vehicle: Vehicle) -> dict[str, float]:
+    """One controller over every case, reduced per case group to its worst case:
+    ``<group>: settled`` (the lowest settled fraction), ``<group>: hold m`` and
+    ``<group>: hold rad`` (the largest mean final hold of settled episodes, nan where
+    none settled). What a sweep reports per seed (``learning.sweep``, protocol
+    ``robustness``)."""
+    power = PowerModel(vehicle.supply_voltage)
+    by_group: dict[str, list[dict]] = {}
+    for case in cases(vehicle):
+        by_group.setdefault(case.group, []).append(fly(case, name, power, vehicle))
+    out = {}
+    for group, results in by_group.items():
+        out[f"{group}: settled"] = min(r["settled"] / r["episodes"] for r in results)
+        holds = [r for r in results if r["settled"]]
+        out[f"{group}: hold m"] = max((r["final_m"] for r in holds), default=float("nan"))
+        out[f"{group}: hold rad"] = max((r["final_rad"] for r in holds), default=float("nan"))
+    return out
+
+
 def run(names: list[str], vehicle: Vehicle, labels: dict[str, str], say=print) -> str:
     power = PowerModel(vehicle.supply_voltage)
     all_cases = cases(vehicle)

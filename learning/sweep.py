@@ -13,9 +13,12 @@ A sweep file::
     cpus_per_trial: 1                            # default 1; --cpus-per-trial overrides
 
 A trial is one training run (``learning.train``) followed by the evaluation of its
-policy on each protocol: ``grid`` is the paper's 729 grid (Table II), ``goals`` the goal
-protocol's 1458 pairs. Trials run as Ray tasks: on a local Ray started by the command,
-or, with ``RAY_ADDRESS`` set, on that cluster, unchanged. Each trial's run folder lands
+policy on each protocol, for the vehicle it was trained for: ``grid`` is the 729 grid
+(Table II; scaled to the vehicle, ``evaluation.rollout.vehicle_grid``), ``goals`` the
+goal protocol's 1458 pairs, ``robustness`` every case of ``evaluation.robustness``
+reduced per case group to its worst case (settled fraction, final hold). Trials run
+as Ray tasks: on a local Ray started by the command, or, with ``RAY_ADDRESS`` set, on
+that cluster, unchanged. Each trial's run folder lands
 in ``runs/sweeps/NAME/TRIAL/``, with ``result.json`` once it finished: a sweep started
 again skips those, so a killed sweep resumes where it stopped. The table
 ``runs/sweeps/NAME/table.md`` (and ``table.csv``) gives per trial group and protocol the
@@ -42,7 +45,7 @@ from auvstack.config import Checker, load_yaml
 from auvstack.errors import ConfigError
 from learning import REPO_ROOT
 
-PROTOCOLS = ("grid", "goals")
+PROTOCOLS = ("grid", "goals", "robustness")
 METRICS = ("rmse_x", "rmse_y", "rmse_z", "rmse_theta", "settling_time_s", "mean_power_w",
            "settled_fraction")
 BOOTSTRAP_SAMPLES = 10_000
@@ -138,30 +141,36 @@ def run_trial(base: str, overrides: tuple[str, ...], out: str, protocols: tuple[
     policy = run / "policy.safetensors"
     result = {"trial": out_dir.name, "seed": cfg["seed"], "overrides": list(overrides),
               "train_wall_s": round(time.perf_counter() - t0, 1), "protocols": {}}
+    vehicle = cfg["env"].get("vehicle", "mola")
     for protocol in protocols:
-        result["protocols"][protocol] = evaluate_policy(policy, protocol)
+        result["protocols"][protocol] = evaluate_policy(policy, protocol, vehicle)
     result["wall_s"] = round(time.perf_counter() - t0, 1)
     (out_dir / "result.json").write_text(json.dumps(result, indent=2))
     return result
 
 
-def evaluate_policy(policy_path: Path, protocol: str) -> dict:
-    """Table II means of one policy on one protocol (``settled_fraction`` of episodes)."""
+def evaluate_policy(policy_path: Path, protocol: str, vehicle_name: str = "mola") -> dict:
+    """Table II means of one policy on one protocol (``settled_fraction`` of episodes), or
+    for ``robustness`` its worst case per case group."""
     from auvstack.vehicle import load_vehicle
     from controller_node.controllers import PolicyController
     from controller_node.policy_export import MLPPolicy
-    from evaluation.rollout import evaluate, paper_grid, rollout
+    from evaluation.rollout import evaluate, rollout, vehicle_grid
     from power_monitor.model import PowerModel
 
-    vehicle = load_vehicle("mola")
+    vehicle = load_vehicle(vehicle_name)
+    if protocol == "robustness":
+        from evaluation.robustness import group_metrics
+
+        return group_metrics(str(policy_path), vehicle)
     power = PowerModel(vehicle.supply_voltage)
     controller = PolicyController(MLPPolicy.load(policy_path))
     if protocol == "grid":
-        m = evaluate(rollout(controller, paper_grid(), vehicle), power)
+        m = evaluate(rollout(controller, vehicle_grid(vehicle), vehicle), power)
     else:
         from evaluation.goals import fly, goal_frame_metrics, goal_pairs
 
-        pairs = goal_pairs()
+        pairs = goal_pairs(vehicle=vehicle)
         m = goal_frame_metrics(fly(controller, pairs, vehicle), pairs, power)
     s = m.summary()
     out = {k: s[k][0] for k in METRICS if k in s}
@@ -182,14 +191,25 @@ def bootstrap_interval(values: np.ndarray, level: float = 0.95) -> tuple[float, 
     return float(lo), float(hi)
 
 
+def protocol_metrics(protocol: str, results: dict[str, dict]) -> list[str]:
+    """Table II's metrics, or for ``robustness`` the keys its trials reported."""
+    if protocol != "robustness":
+        return list(METRICS)
+    keys: dict[str, None] = {}
+    for result in results.values():
+        keys.update(dict.fromkeys(result["protocols"].get(protocol, {})))
+    return list(keys)
+
+
 def aggregate(sweep: Sweep, results: dict[str, dict]) -> list[dict]:
-    """One row per (group, protocol, metric): seeds, mean, std, 95 % interval."""
+    """One row per (group, protocol, metric): seeds, mean, std, 95 % interval (a metric
+    that is nan for a seed, a hold where nothing settled, is nan in its row)."""
     rows = []
     groups = list(dict.fromkeys(t.group for t in sweep.trials))
     for group in groups:
         trials = [t for t in sweep.trials if t.group == group and t.name in results]
         for protocol in sweep.protocols:
-            for metric in METRICS:
+            for metric in protocol_metrics(protocol, results):
                 v = np.array([results[t.name]["protocols"][protocol][metric] for t in trials])
                 if not len(v):
                     continue
@@ -210,7 +230,25 @@ def write_tables(sweep: Sweep, rows: list[dict], out: Path) -> Path:
              f"`python -m learning.sweep {sweep.path}`: base `{sweep.base.relative_to(REPO_ROOT)}`,"
              f" {len(sweep.trials)} trials. Per trial group: mean ± std over seeds "
              f"[95 % bootstrap interval of the mean].", ""]
+    def cell(c):
+        return f"{c['mean']:.3f} ± {c['std']:.3f} [{c['ci95_low']:.3f}, {c['ci95_high']:.3f}]"
+
     for protocol in sweep.protocols:
+        if protocol == "robustness":  # one row per case group and trial group
+            lines += [f"## Protocol: {protocol} (worst case of each case group)", "",
+                      "| group | case group | seeds | settled | hold m | hold rad |",
+                      "|---|---|---|---|---|---|"]
+            robust = [r for r in rows if r["protocol"] == protocol]
+            for group in dict.fromkeys(r["group"] for r in robust):
+                cells = {r["metric"]: r for r in robust if r["group"] == group}
+                for case_group in dict.fromkeys(m.split(": ")[0] for m in cells):
+                    three = [cells.get(f"{case_group}: {k}") for k in ("settled", "hold m",
+                                                                         "hold rad")]
+                    seeds = three[0]["seeds"]
+                    lines.append(f"| {group} | {case_group} | {seeds} | " + " | ".join(
+                        cell(c) if c else "–" for c in three) + " |")
+            lines.append("")
+            continue
         lines += [f"## Protocol: {protocol}", "",
                   "| group | seeds | " + " | ".join(METRICS) + " |",
                   "|---|---|" + "---|" * len(METRICS)]
@@ -221,8 +259,7 @@ def write_tables(sweep: Sweep, rows: list[dict], out: Path) -> Path:
                 continue
             seeds = next(iter(cells.values()))["seeds"]
             lines.append(f"| {group} | {seeds} | " + " | ".join(
-                f"{c['mean']:.3f} ± {c['std']:.3f} [{c['ci95_low']:.3f}, {c['ci95_high']:.3f}]"
-                if (c := cells.get(m)) else "–" for m in METRICS) + " |")
+                cell(c) if (c := cells.get(m)) else "–" for m in METRICS) + " |")
         lines.append("")
     path = out / "table.md"
     path.write_text("\n".join(lines))
@@ -266,17 +303,27 @@ def run_sweep(sweep: Sweep, out: Path, cpus_per_trial: float | None = None,
                 t = pending.pop(ref)
                 result = ray.get(ref)
                 results[t.name] = result
-                g = result["protocols"][sweep.protocols[0]]
                 say(f"[sweep {sweep.name}] {len(results)}/{len(sweep.trials)} done, "
                     f"{len(pending)} running, {time.monotonic() - t0:.0f} s: {t.name}: "
-                    f"z {g['rmse_z']:.3f} m, θ {g['rmse_theta']:.3f} rad, t_s "
-                    f"{g['settling_time_s']:.2f} s, {g['mean_power_w']:.0f} W, settled "
-                    f"{100 * g['settled_fraction']:.1f} %")
+                    + trial_line(result))
             if not ready:
                 say(f"[sweep {sweep.name}] {len(results)}/{len(sweep.trials)} done, "
                     f"{len(pending)} running, {time.monotonic() - t0:.0f} s")
         ray.shutdown()
     return results
+
+
+def trial_line(result: dict) -> str:
+    """A finished trial's headline: its grid metrics, else its first protocol's."""
+    protocols = result["protocols"]
+    g = protocols.get("grid") or protocols.get("goals")
+    if g is None:
+        worst = min(v for k, v in next(iter(protocols.values())).items()
+                    if k.endswith(": settled"))
+        return f"worst case group settled {100 * worst:.1f} %"
+    return (f"z {g['rmse_z']:.3f} m, θ {g['rmse_theta']:.3f} rad, t_s "
+            f"{g['settling_time_s']:.2f} s, {g['mean_power_w']:.0f} W, settled "
+            f"{100 * g['settled_fraction']:.1f} %")
 
 
 def main(argv=None) -> int:

@@ -106,3 +106,24 @@ def test_a_killed_sweep_resumes_without_running_a_finished_trial_again(procs, tm
         assert f"{p.parent.name}: done before, skipped" in r.stdout
     assert len(list(out.glob("*/*/result.json"))) == 3
     assert "| base | 3 |" in (out / "smoke" / "table.md").read_text()
+
+
+def test_the_robustness_protocol_reports_each_case_group_over_seeds(tmp_path):
+    from learning.sweep import write_tables
+
+    sweep = load_sweep(write(tmp_path, "base: learning/config/train_tqc_hp.yaml\n"
+                                       "seeds: [1, 2]\nprotocols: [robustness]\n"))
+    per_seed = [{"payload: settled": 1.0, "payload: hold m": 0.02, "payload: hold rad": 0.01,
+                 "current: settled": 0.9, "current: hold m": 0.10, "current: hold rad": 0.02},
+                {"payload: settled": 0.8, "payload: hold m": 0.04, "payload: hold rad": 0.03,
+                 "current: settled": 1.0, "current: hold m": float("nan"),
+                 "current: hold rad": float("nan")}]
+    results = {t.name: {"protocols": {"robustness": r}}
+               for t, r in zip(sweep.trials, per_seed, strict=True)}
+    rows = aggregate(sweep, results)
+    payload = next(r for r in rows if r["metric"] == "payload: settled")
+    assert payload["seeds"] == 2 and payload["mean"] == pytest.approx(0.9)
+    hold = next(r for r in rows if r["metric"] == "current: hold m")
+    assert np.isnan(hold["mean"])  # a seed where nothing settled is not averaged away
+    text = write_tables(sweep, rows, tmp_path).read_text()
+    assert "| base | payload | 2 | 0.900 ± 0.141" in text and "| base | current | 2 |" in text
