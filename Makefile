@@ -145,7 +145,7 @@ eval-goals: $(STAMP)
 # The shipped results (results/) change only here: the newest `make eval` / `make eval-goals`
 # / `make eval-lcm` output in runs/eval/ is copied over them.
 ship-results: $(STAMP)
-	$(PY) -m evaluation.ship_results $(ARGS)
+	$(PY) -m evaluation.ship_results --vehicle $(VEHICLE) $(ARGS)
 
 eval-lcm: $(STAMP)
 	$(RUN) $(PY) -m evaluation.lcm_eval $(ARGS)

@@ -33,7 +33,6 @@ from __future__ import annotations
 
 import os
 import shutil
-import signal
 import subprocess
 import sys
 import time
@@ -122,15 +121,8 @@ def stop_recorder(proc: subprocess.Popen, timeout_s: float = 5.0) -> int:
     """SIGINT (lcm-logger writes out its queue and closes the file), SIGKILL after
     ``timeout_s``. The whole process group is signalled, in case ``lcm-logger`` on PATH
     is itself a wrapper around a child."""
-    try:
-        os.killpg(proc.pid, signal.SIGINT)
-    except ProcessLookupError:
-        pass
-    try:
-        return proc.wait(timeout_s)
-    except subprocess.TimeoutExpired:
-        os.killpg(proc.pid, signal.SIGKILL)
-        return proc.wait()
+    processes.stop([proc], timeout_s)
+    return proc.returncode
 
 
 def main(argv=None) -> int:

@@ -242,7 +242,7 @@ def main(argv=None) -> int:
                      "(reference) | difference |\n|---|---|---|---|\n" + "\n".join(lines) + "\n")
         (out / "energy_polynomial_vs_table.md").write_text(
             "# Energy per episode: 4th-order polynomial vs exact table interpolation\n\n"
-            "Command: `make eval`. Same PWM traces (729 episodes each).\n\n" + energy_md)
+            f"Command: {command}. Same PWM traces (729 episodes each).\n\n" + energy_md)
         print(energy_md)
         summary = {n: r.metrics.summary() for n, r in results.items()}
         summary["_wall_time_s"] = round(wall, 2)

@@ -33,16 +33,21 @@ def paper_grid() -> np.ndarray:
 GRID_SCALE = {"mola": 1.0, "bluerov2_heavy": 0.5}
 
 
-def vehicle_grid(vehicle: Vehicle | None = None) -> np.ndarray:
-    """The 729 grid scaled to the vehicle (``GRID_SCALE``, 1 for a vehicle not listed):
-    positions goal + scale × (paper grid − goal), attitudes the paper's."""
+def scaled_to(vehicle: Vehicle | None, starts: np.ndarray) -> np.ndarray:
+    """Starts (rows x, y, z, roll, pitch, yaw) scaled to the vehicle (``GRID_SCALE``, 1 for
+    a vehicle not listed): positions goal + scale × (start − goal), attitudes kept."""
     scale = GRID_SCALE.get(vehicle.name.lower(), 1.0) if vehicle is not None else 1.0
-    grid = paper_grid()
     if scale == 1.0:
-        return grid
+        return starts
     goal = np.asarray(DEFAULT_GOAL_POSITION)
-    grid[:, :3] = goal + scale * (grid[:, :3] - goal)
-    return grid
+    out = np.array(starts, dtype=float)
+    out[:, :3] = goal + scale * (out[:, :3] - goal)
+    return out
+
+
+def vehicle_grid(vehicle: Vehicle | None = None) -> np.ndarray:
+    """The 729 grid scaled to the vehicle (:func:`scaled_to`)."""
+    return scaled_to(vehicle, paper_grid())
 
 
 VALIDATION_SEED = 2026  # its own generator: no training run draws from it

@@ -1,12 +1,15 @@
 """``make ship-results``: copy an evaluation's tables and figures into ``results/``.
 
-    python -m evaluation.ship_results [--from runs/eval] [--to results] [--mission RUN ...]
+    python -m evaluation.ship_results [--vehicle NAME] [--from runs/eval] [--to results]
+                                      [--mission RUN ...]
 
 Evaluations write into the git-ignored ``runs/eval/``; the repository's ``results/``
 changes only through this command, so that ``git status`` stays clean after every
 ``make`` target and a shipped table is always one a person chose to ship. ``--mission``
 also ships a mission run's ``path.png`` and ``legs.csv`` as
-``results/missions/<run folder name without its time>.{png,csv}``.
+``results/missions/<run folder name without its time>.{png,csv}``. ``--vehicle`` other
+than MOLA ships ``runs/eval/<vehicle>/`` into ``results/<vehicle>/`` (where ``make eval
+VEHICLE=...`` writes).
 """
 
 from __future__ import annotations
@@ -55,17 +58,23 @@ def ship_mission(run: Path, target: Path) -> list[Path]:
 
 def main(argv=None) -> int:
     p = OneLineArgumentParser(prog="ship-results", description=__doc__)
-    p.add_argument("--from", dest="source", default=str(RUNS_DIR / "eval"),
-                   help=f"evaluation output (default {RUNS_DIR / 'eval'})")
-    p.add_argument("--to", dest="target", default=str(RESULTS), help="default: results/")
+    p.add_argument("--vehicle", default="mola",
+                   help="mola (default) or another vehicle's evaluation and results folder")
+    p.add_argument("--from", dest="source", default=None,
+                   help=f"evaluation output (default {RUNS_DIR / 'eval'}[/<vehicle>])")
+    p.add_argument("--to", dest="target", default=None,
+                   help="default: results/[<vehicle>/]")
     p.add_argument("--mission", action="append", default=[], metavar="RUN",
                    help="also ship this mission run folder's figure and legs (repeatable)")
     p.add_argument("--only-missions", action="store_true", help="ship the missions only")
     args = p.parse_args(argv)
 
     def body():
-        target = Path(args.target)
-        copied = [] if args.only_missions else ship(Path(args.source), target)
+        vehicle = args.vehicle.lower()
+        sub = "" if vehicle == "mola" else vehicle
+        source = Path(args.source or RUNS_DIR / "eval" / sub)
+        target = Path(args.target or RESULTS / sub)
+        copied = [] if args.only_missions else ship(source, target)
         for run in args.mission:
             copied += ship_mission(Path(run), target)
         for path in copied:

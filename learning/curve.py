@@ -27,7 +27,14 @@ from auvstack.vehicle import load_vehicle
 from controller_node import task
 from controller_node.controllers import PolicyController, load_controller
 from controller_node.policy_export import MLPPolicy
-from evaluation.rollout import evaluate, paper_grid, paper_return, rollout, validation_grid
+from evaluation.rollout import (
+    evaluate,
+    paper_grid,
+    paper_return,
+    rollout,
+    scaled_to,
+    validation_grid,
+)
 from learning.snapshots import run_snapshots
 from power_monitor.model import PowerModel
 
@@ -50,8 +57,8 @@ def grid_summary(controller, vehicle, power: PowerModel, starts: np.ndarray | No
 
 
 def beats_pid(s: dict, pid: dict) -> bool:
-    """Issue #6's TQC-HP target: lower RMSE z, RMSE θ and t_s than the PID, and every
-    episode settled (a mean t_s over fewer settled episodes would flatter it)."""
+    """TQC-HP's target: lower RMSE z, RMSE θ and t_s than the PID, and every episode
+    settled (a mean t_s over fewer settled episodes would flatter it)."""
     return (s["rmse_z"] < pid["rmse_z"] and s["rmse_theta"] < pid["rmse_theta"]
             and s["settled"] == s["episodes"] and s["settling_time_s"] < pid["settling_time_s"])
 
@@ -62,9 +69,21 @@ def snapshots(run: Path) -> list[Path]:
     return list(run_snapshots(run).values()) + ([final] if final.exists() else [])
 
 
-def table(run: Path, starts: str = "grid") -> str:
-    vehicle = load_vehicle("mola")
-    start_rows = STARTS[starts]()
+def run_vehicle(run: Path) -> str:
+    """The vehicle a run trains for: its meta.json's config, else its first snapshot's
+    record, else MOLA."""
+    meta = run / "meta.json"
+    if meta.exists():
+        return json.loads(meta.read_text()).get("config", {}).get("env", {}).get(
+            "vehicle", "mola")
+    return "mola"
+
+
+def table(run: Path, starts: str = "grid", vehicle_name: str | None = None) -> str:
+    """Every snapshot of ``run`` against the vehicle's tuned PID on the vehicle's starts
+    (``evaluation.rollout.scaled_to``)."""
+    vehicle = load_vehicle(vehicle_name or run_vehicle(run))
+    start_rows = scaled_to(vehicle, STARTS[starts]())
     power = PowerModel(vehicle.supply_voltage)
     paths = snapshots(run)
     if not paths:
@@ -99,6 +118,8 @@ def main(argv=None) -> int:
     parser.add_argument("run", help="a learning.train output folder")
     parser.add_argument("--starts", choices=sorted(STARTS), default="grid",
                         help="the 729 grid (default) or its moved copy, rollout.validation_grid")
+    parser.add_argument("--vehicle", default=None,
+                        help="the run's vehicle (default: its meta.json's, else mola)")
     parser.add_argument("--out", default=None, help="also write the table to this file")
     args = parser.parse_args(argv)
 
@@ -110,7 +131,7 @@ def main(argv=None) -> int:
         flag = "" if args.starts == "grid" else " --starts validation"
         text = (f"# {run.name} on {where}\n\n"
                 f"Command: `python -m learning.curve {run}{flag}`\n\n")
-        text += table(run, args.starts)
+        text += table(run, args.starts, args.vehicle)
         print(text, end="")
         if args.out:
             Path(args.out).write_text(text)

@@ -24,7 +24,6 @@ on the vehicle's 729 grid (in-process, the paper's metrics) and writes the gains
 
 from __future__ import annotations
 
-import argparse
 import dataclasses
 import sys
 from pathlib import Path
@@ -32,6 +31,8 @@ from pathlib import Path
 import numpy as np
 
 from auvstack import REPO_ROOT
+from auvstack.cli import OneLineArgumentParser, run_main
+from auvstack.errors import ConfigError
 from auvstack.vehicle import load_vehicle
 from controller_node.pid import PIDGains, load_gains, save_gains, tuned_gains_path
 from learning import CONFIG_DIR
@@ -63,8 +64,7 @@ def stiff_gains(tuned: PIDGains, inner_angular: float = INNER_ANGULAR_KP_KD,
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(description=__doc__,
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = OneLineArgumentParser(prog="learning/pid_demonstrator.py", description=__doc__)
     p.add_argument("--vehicle", default="mola", help="mola, bluerov2_heavy or PATH.yaml")
     p.add_argument("--out", default=None,
                    help="the gains file (default learning/config/pid_demo_hp[_<vehicle>].yaml)")
@@ -73,6 +73,14 @@ def main(argv=None) -> int:
     p.add_argument("--inner-heave", type=float, default=INNER_HEAVE_KP_KD,
                    help="heave inner-loop kp, kd factor")
     args = p.parse_args(argv)
+    return run_main("pid_demonstrator", lambda: write_and_compare(args))
+
+
+def write_and_compare(args) -> int:
+    for flag, value in (("--inner-angular", args.inner_angular),
+                        ("--inner-heave", args.inner_heave)):
+        if not value > 0:
+            raise ConfigError(f"{flag} must be > 0, got {value}")
     from pid_speed_limit import metric_cells  # the same table cells as its ν_max table
 
     from controller_node.controllers import PIDController

@@ -207,8 +207,10 @@ def aggregate(sweep: Sweep, results: dict[str, dict]) -> list[dict]:
     rows = []
     groups = list(dict.fromkeys(t.group for t in sweep.trials))
     for group in groups:
-        trials = [t for t in sweep.trials if t.group == group and t.name in results]
         for protocol in sweep.protocols:
+            # a trial finished before this protocol joined the sweep file lacks it
+            trials = [t for t in sweep.trials if t.group == group and t.name in results
+                      and protocol in results[t.name]["protocols"]]
             for metric in protocol_metrics(protocol, results):
                 v = np.array([results[t.name]["protocols"][protocol][metric] for t in trials])
                 if not len(v):

@@ -37,7 +37,7 @@ from auvstack.cli import OneLineArgumentParser, run_main
 from auvstack.config import Checker, load_yaml
 from auvstack.errors import ConfigError
 from controller_node import policy_export
-from controller_node.controllers import MODELS_DIR
+from controller_node.controllers import MODELS_DIR, POLICY_NAMES, shipped_policy_path
 from learning import REPO_ROOT as ROOT
 from learning.env import AUVVecEnv, EnvConfig
 from learning.export import export
@@ -415,7 +415,7 @@ def make_env(cfg: dict, out: Path, resume: bool):
 
 def load_or_make_model(cfg: dict, env, out: Path, resume: bool):
     """(model, env steps done, wall time done): the run's checkpoint with its replay
-    buffer when resuming one, else a new model."""
+    buffer when resuming one (0 steps done: there was none, a new model)."""
     ckpt = out / "checkpoint.zip"
     if not (resume and ckpt.exists()):
         try:
@@ -487,6 +487,7 @@ def train(cfg: dict, out: Path, resume: bool = False) -> Path:
     out.mkdir(parents=True, exist_ok=True)
     env, normalizer = make_env(cfg, out, resume)
     model, start, prior_wall = load_or_make_model(cfg, env, out, resume)
+    resume = start > 0  # --resume before the first checkpoint starts the run afresh
     extra = {}
     if "init_from" in cfg:  # a resumed run already holds the networks it started from
         extra = ({"init_from": cfg["init_from"]} if resume
@@ -606,7 +607,13 @@ def ship(run_dir: Path, models_dir: Path = MODELS_DIR, name: str | None = None,
     if name and name != meta["name"]:
         meta = {**meta, "run_name": meta["name"], "name": name,
                 "config": {**meta["config"], "name": name}}
-    dest = models_dir / meta["name"].replace("-", "_")
+    folder = meta["name"].replace("-", "_")
+    if meta["name"] in POLICY_NAMES:  # a shipped policy's name: the run's vehicle's folder
+        from auvstack.vehicle import load_vehicle
+
+        vehicle = load_vehicle(meta["config"].get("env", {}).get("vehicle", "mola")).name
+        folder = shipped_policy_path(meta["name"], vehicle).parent.name
+    dest = models_dir / folder
     dest.mkdir(parents=True, exist_ok=True)
     if progress is None:
         for f in ("policy.safetensors", "progress.csv"):

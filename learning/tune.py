@@ -97,11 +97,11 @@ def main(argv=None) -> int:
             print(f"shipped {args.out} -> {shipped}")
             return 0
         from controller_node.controllers import PIDController
-        from evaluation.rollout import evaluate, paper_grid, rollout
+        from evaluation.rollout import evaluate, rollout, vehicle_grid
 
         base = load_gains(START_GAINS)
         starts = tuning_starts(args.starts, args.seed + 12345)
-        grid = paper_grid()
+        grid = vehicle_grid(vehicle)
         assert not any(np.any(np.all(np.isclose(grid, s), axis=1)) for s in starts)
         controller = PIDController(vehicle, START_GAINS)
         evals = [0]

@@ -1,5 +1,6 @@
-# TQC-HP for model mismatch (make train-hp-robust): the shipped TQC-HP recipe, trained on a
-# randomised vehicle with actuation delay, observing its pose-error integral as well.
+# TQC-HP for model mismatch (sweeps/robust_tqc_hp.yaml runs it over seeds): the shipped
+# TQC-HP recipe, trained on a randomised vehicle with actuation delay, observing its
+# pose-error integral as well.
 base: learning/config/train_tqc_hp.yaml
 name: tqc-hp-robust
 env:
