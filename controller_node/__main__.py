@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import signal
 import sys
+from pathlib import Path
 
 from auvstack.cli import (
     OneLineArgumentParser,
@@ -69,8 +70,10 @@ def main(argv=None) -> int:
 
         signal.signal(signal.SIGTERM, stop)
         signal.signal(signal.SIGINT, stop)
-        sys.stderr.write(f"{PROG}: {args.controller} on {vehicle.name}, clock {args.clock}, "
-                         f"nav {args.nav}, prefix {args.prefix}\n")
+        policy = getattr(controller, "policy", None)  # which file flies, for a policy
+        source = f" ({Path(policy.source).parent.name})" if policy is not None else ""
+        sys.stderr.write(f"{PROG}: {args.controller}{source} on {vehicle.name}, clock "
+                         f"{args.clock}, nav {args.nav}, prefix {args.prefix}\n")
         node.run()
         return 0
 
