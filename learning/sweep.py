@@ -290,6 +290,11 @@ def run_sweep(sweep: Sweep, out: Path, cpus_per_trial: float | None = None,
         # The workers import this repository's packages: ship it to a cluster's nodes.
         runtime_env = {"working_dir": str(REPO_ROOT), "excludes": [".venv", "runs", ".git",
                                                                      "results/ablation"]}
+        # Ray runs its workers at nice 15 by default: a trial's wall-time budget would then
+        # buy fewer steps whenever anything else runs. A local Ray runs them at the driver's
+        # priority (a cluster keeps its own setting).
+        if not address:
+            os.environ.setdefault("RAY_worker_niceness", "0")
         ray.init(address=address or None, runtime_env=runtime_env if address else None,
                  include_dashboard=False, log_to_driver=False, ignore_reinit_error=True,
                  **({} if address else {"num_cpus": os.cpu_count() or 1}))
