@@ -26,7 +26,14 @@ from auvstack.cli import OneLineArgumentParser, run_main
 from auvstack.metrics import EpisodeMetrics
 from auvstack.vehicle import load_vehicle
 from controller_node.controllers import MODELS_DIR, load_controller
-from evaluation.rollout import Trajectories, evaluate, fig3_index, rollout, vehicle_grid
+from evaluation.rollout import (
+    Trajectories,
+    evaluate,
+    fig3_index,
+    rollout,
+    vehicle_grid,
+    vehicle_subdir,
+)
 from power_monitor.model import PowerModel
 
 RUNS_EVAL = RUNS_DIR / "eval"
@@ -213,8 +220,9 @@ def main(argv=None) -> int:
     def body():
         names = [n.strip() for n in args.controllers.split(",") if n.strip()]
         vehicle = load_vehicle(args.vehicle)
-        is_mola = vehicle.name.lower() == "mola"
-        out = Path(args.out or (RUNS_EVAL if is_mola else RUNS_EVAL / vehicle.name.lower()))
+        sub = vehicle_subdir(vehicle)
+        is_mola = not sub
+        out = Path(args.out or RUNS_EVAL / sub)
         out.mkdir(parents=True, exist_ok=True)
         grid = vehicle_grid(vehicle)
         t0 = time.perf_counter()
@@ -222,11 +230,11 @@ def main(argv=None) -> int:
         wall = time.perf_counter() - t0
         table = table2(results, with_paper=is_mola)
         timing = ", ".join(f"{n} {r.wall_s:.1f} s" for n, r in results.items())
-        command = "`make eval`" if is_mola else f"`make eval VEHICLE={args.vehicle}`"
+        command = "make eval" + ("" if is_mola else f" VEHICLE={args.vehicle}")
         on = "" if is_mola else (f", {vehicle.name} on its grid "
                                  f"(evaluation.rollout.vehicle_grid)")
         header = (f"# Table II on our simulator (729 episodes, noise off, ground truth{on})\n\n"
-                  f"Command: {command} (python -m evaluation). Settling: ‖e_p‖ ≤ 0.25 m and "
+                  f"Command: `{command}` (python -m evaluation). Settling: ‖e_p‖ ≤ 0.25 m and "
                   "θ ≤ 0.15 rad from t_s to the end of the 40 s episode.\n\n")
         (out / "table2.md").write_text(header + table + f"\nWall time: {wall:.1f} s ({timing}).\n")
         write_csv(results, out / "episodes.csv", grid)
@@ -242,7 +250,7 @@ def main(argv=None) -> int:
                      "(reference) | difference |\n|---|---|---|---|\n" + "\n".join(lines) + "\n")
         (out / "energy_polynomial_vs_table.md").write_text(
             "# Energy per episode: 4th-order polynomial vs exact table interpolation\n\n"
-            f"Command: {command}. Same PWM traces (729 episodes each).\n\n" + energy_md)
+            f"Command: `{command}`. Same PWM traces (729 episodes each).\n\n" + energy_md)
         print(energy_md)
         summary = {n: r.metrics.summary() for n, r in results.items()}
         summary["_wall_time_s"] = round(wall, 2)
@@ -260,7 +268,7 @@ def main(argv=None) -> int:
             rob = robustness.run(names, vehicle, LABELS)
             (out / "robustness.md").write_text(
                 f"# Robustness (PID gains and policies unchanged, 729 grid{on})\n\n"
-                f"Command: {command[:-1]} ARGS=--robustness` (evaluation/robustness.py has "
+                f"Command: `{command} ARGS=--robustness` (evaluation/robustness.py has "
                 "the cases).\n\n" + rob)
             print(rob)
         return 0

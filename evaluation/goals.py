@@ -14,7 +14,7 @@ x, y ∈ [-5, 5] m, z ∈ [3, 8] m, with headings uniform in [-π, π). Two halv
   Euler angle (roll, pitch, yaw, NED) uniform in [-π/2, π/2].
 
 For a vehicle other than MOLA (``--vehicle``) both halves take its grid's scale
-(``evaluation.rollout.GRID_SCALE``): the grid half starts from its scaled grid, the
+(``evaluation.rollout.grid_scale``): the grid half starts from its scaled grid, the
 random half within the scaled offsets. The goals' box is the same.
 
 Every controller flies every pair for 40 s on the batched core (noise off, ground
@@ -39,12 +39,13 @@ from auvstack.vehicle import load_vehicle
 from controller_node import task
 from controller_node.controllers import load_controller
 from evaluation.rollout import (
-    GRID_SCALE,
     Trajectories,
     evaluate,
+    grid_scale,
     rollout,
     rollout_poses,
     vehicle_grid,
+    vehicle_subdir,
 )
 from power_monitor.model import PowerModel
 
@@ -80,7 +81,7 @@ def goal_pairs(seed: int = GOALS_SEED, vehicle=None) -> GoalPairs:
     scaled to ``vehicle`` (default MOLA's, the paper's)."""
     rng = np.random.default_rng(seed)
     grid = vehicle_grid(vehicle)
-    scale = GRID_SCALE.get(vehicle.name.lower(), 1.0) if vehicle is not None else 1.0
+    scale = grid_scale(vehicle)
     n = len(grid)
 
     def goals():
@@ -196,8 +197,8 @@ def main(argv=None) -> int:
     def body():
         names = [n.strip() for n in args.controllers.split(",") if n.strip()]
         vehicle = load_vehicle(args.vehicle)
-        is_mola = vehicle.name.lower() == "mola"
-        out = Path(args.out or (RUNS_EVAL if is_mola else RUNS_EVAL / vehicle.name.lower()))
+        sub = vehicle_subdir(vehicle)
+        out = Path(args.out or RUNS_EVAL / sub)
         out.mkdir(parents=True, exist_ok=True)
         power = PowerModel(vehicle.supply_voltage)
         pairs = goal_pairs(args.seed, vehicle)
@@ -211,8 +212,8 @@ def main(argv=None) -> int:
             grid_summary[label] = evaluate(rollout(
                 load_controller(name, vehicle), vehicle_grid(vehicle), vehicle), power).summary()
         text = table(results, grid_summary, pairs)
-        on = "" if is_mola else f", {vehicle.name}, offsets scaled to it"
-        command = "make eval-goals" + ("" if is_mola else f" VEHICLE={args.vehicle}")
+        on = f", {vehicle.name}, offsets scaled to it" if sub else ""
+        command = "make eval-goals" + (f" VEHICLE={args.vehicle}" if sub else "")
         header = (f"# The goal protocol (1458 pairs, level goals at any heading{on})\n\n"
                   f"Command: `{command}` (python -m evaluation.goals --seed {args.seed})."
                   " Goals in x, y ∈ [-5, 5] m, z ∈ [3, 8] m, heading uniform; settling as in "

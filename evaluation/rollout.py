@@ -33,10 +33,21 @@ def paper_grid() -> np.ndarray:
 GRID_SCALE = {"mola": 1.0, "bluerov2_heavy": 0.5}
 
 
+def grid_scale(vehicle: Vehicle | None) -> float:
+    """The vehicle's ``GRID_SCALE`` (1 for MOLA, for None and for a vehicle not listed)."""
+    return GRID_SCALE.get(vehicle.name.lower(), 1.0) if vehicle is not None else 1.0
+
+
+def vehicle_subdir(vehicle: Vehicle) -> str:
+    """Where a vehicle's evaluation lives below ``runs/eval/`` and ``results/``: there
+    itself for MOLA, the paper's vehicle; in a folder of its name for any other."""
+    return "" if vehicle.name.lower() == "mola" else vehicle.name.lower()
+
+
 def scaled_to(vehicle: Vehicle | None, starts: np.ndarray) -> np.ndarray:
-    """Starts (rows x, y, z, roll, pitch, yaw) scaled to the vehicle (``GRID_SCALE``, 1 for
-    a vehicle not listed): positions goal + scale × (start − goal), attitudes kept."""
-    scale = GRID_SCALE.get(vehicle.name.lower(), 1.0) if vehicle is not None else 1.0
+    """Starts (rows x, y, z, roll, pitch, yaw) scaled to the vehicle (:func:`grid_scale`):
+    positions goal + scale × (start − goal), attitudes kept."""
+    scale = grid_scale(vehicle)
     if scale == 1.0:
         return starts
     goal = np.asarray(DEFAULT_GOAL_POSITION)

@@ -70,8 +70,10 @@ def main(argv=None) -> int:
     args = p.parse_args(argv)
 
     def body():
-        vehicle = args.vehicle.lower()
-        sub = "" if vehicle == "mola" else vehicle
+        from auvstack.vehicle import load_vehicle
+        from evaluation.rollout import vehicle_subdir
+
+        sub = vehicle_subdir(load_vehicle(args.vehicle))
         source = Path(args.source or RUNS_DIR / "eval" / sub)
         target = Path(args.target or RESULTS / sub)
         copied = [] if args.only_missions else ship(source, target)
