@@ -81,10 +81,9 @@ def write_and_compare(args) -> int:
                         ("--inner-heave", args.inner_heave)):
         if not value > 0:
             raise ConfigError(f"{flag} must be > 0, got {value}")
-    from pid_speed_limit import metric_cells  # the same table cells as its ν_max table
-
     from controller_node.controllers import PIDController
     from evaluation.rollout import evaluate, rollout, vehicle_grid
+    from learning.pid_speed_limit import metric_cells  # the cells of its ν_max table
     from power_monitor.model import PowerModel
 
     vehicle = load_vehicle(args.vehicle)

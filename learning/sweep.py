@@ -5,7 +5,8 @@
 A sweep file::
 
     name: smoke                                  # default: the file's stem
-    base: learning/config/train_tqc_hp.yaml      # the training config every trial starts from
+    base: learning/config/train_tqc_hp.yaml      # the training config every trial starts from,
+                                                 # or a list: one trial group per config
     seeds: [1, 2, 3]
     set: {total_env_steps: 3000}                 # overrides for every trial (optional)
     grid: {env.domain_randomization: [false, true]}   # one trial group per combination
@@ -16,7 +17,9 @@ A trial is one training run (``learning.train``) followed by the evaluation of i
 policy on each protocol, for the vehicle it was trained for: ``grid`` is the 729 grid
 (Table II; scaled to the vehicle, ``evaluation.rollout.vehicle_grid``), ``goals`` the
 goal protocol's 1458 pairs, ``robustness`` every case of ``evaluation.robustness``
-reduced per case group to its worst case (settled fraction, final hold). Trials run
+reduced per case group to its worst case (settled fraction, final hold). Trials are
+started seed by seed (every group's seed 1, then every group's seed 2, ...), so that a
+sweep cut short leaves its groups with the same seeds. Trials run
 as Ray tasks: on a local Ray started by the command, or, with ``RAY_ADDRESS`` set, on
 that cluster, unchanged. Each trial's run folder lands
 in ``runs/sweeps/NAME/TRIAL/``, with ``result.json`` once it finished: a sweep started
@@ -55,16 +58,17 @@ BOOTSTRAP_SEED = 0
 @dataclass(frozen=True)
 class Trial:
     name: str  # folder name: the group, then the seed
-    group: str  # the grid combination, "base" without a grid
+    group: str  # the base (when several), then the grid combination; "base" if neither
     seed: int
     overrides: tuple[str, ...]  # --set KEY=VALUE of learning.train
+    base: Path  # the training config it starts from
 
 
 @dataclass(frozen=True)
 class Sweep:
     name: str
     path: str
-    base: Path
+    bases: tuple[Path, ...]
     trials: tuple[Trial, ...]
     protocols: tuple[str, ...]
     cpus_per_trial: float
@@ -82,7 +86,13 @@ def load_sweep(path: str | Path) -> Sweep:
     raw = load_yaml(path)
     c = Checker(str(path))
     c.keys(raw, "", {"base", "seeds"}, {"name", "set", "grid", "protocols", "cpus_per_trial"})
-    base = c.repo_file(raw["base"], "base", REPO_ROOT, "a training config")
+    several = isinstance(raw["base"], list)
+    if several and not raw["base"]:
+        c.fail("base", "expected a training config or a non-empty list of them")
+    bases = [c.repo_file(b, f"base[{i}]" if several else "base", REPO_ROOT, "a training config")
+             for i, b in enumerate(raw["base"] if several else [raw["base"]])]
+    if len(set(bases)) != len(bases):
+        c.fail("base", "a training config appears twice")
     seeds = raw["seeds"]
     if not isinstance(seeds, list) or not seeds:
         c.fail("seeds", "expected a non-empty list of integer seeds")
@@ -103,20 +113,23 @@ def load_sweep(path: str | Path) -> Sweep:
     name = c.string(raw.get("name", Path(path).stem), "name")
     common = [f"{k}={_yaml_value(v)}" for k, v in fixed.items()]
     keys = list(grid)
+    groups = []  # (label, base, the grid's overrides)
+    for base in bases:
+        for combo in itertools.product(*(grid[k] for k in keys)):
+            setting = [f"{k}={_yaml_value(v)}" for k, v in zip(keys, combo, strict=True)]
+            label = ",".join(([base.stem] if several else []) + setting) or "base"
+            groups.append((label, base, setting))
     trials = []
-    for combo in itertools.product(*(grid[k] for k in keys)):
-        group = ",".join(f"{k}={_yaml_value(v)}" for k, v in zip(keys, combo, strict=True))
-        group = group or "base"
-        for seed in seeds:
-            overrides = (*common, *(f"{k}={_yaml_value(v)}" for k, v in zip(keys, combo,
-                                                                             strict=True)),
-                         f"seed={seed}", f"name={name}-{_slug(group)}-seed{seed}")
+    for seed in seeds:
+        for group, base, setting in groups:
+            overrides = (*common, *setting, f"seed={seed}",
+                         f"name={name}-{_slug(group)}-seed{seed}")
             try:
                 load_config(str(base), list(overrides))
             except ConfigError as err:
                 raise ConfigError(f"trial {group}, seed {seed}: {err}", source=str(path)) from None
-            trials.append(Trial(f"{_slug(group)}-seed{seed}", group, seed, overrides))
-    return Sweep(name, str(path), base, tuple(trials), tuple(protocols), cpus)
+            trials.append(Trial(f"{_slug(group)}-seed{seed}", group, seed, overrides, base))
+    return Sweep(name, str(path), tuple(bases), tuple(trials), tuple(protocols), cpus)
 
 
 def _slug(text: str) -> str:
@@ -228,8 +241,9 @@ def write_tables(sweep: Sweep, rows: list[dict], out: Path) -> Path:
         w = csv.DictWriter(f, fieldnames=list(rows[0]) if rows else ["group"])
         w.writeheader()
         w.writerows(rows)
+    bases = ", ".join(f"`{b.relative_to(REPO_ROOT)}`" for b in sweep.bases)
     lines = [f"# Sweep {sweep.name}", "",
-             f"`python -m learning.sweep {sweep.path}`: base `{sweep.base.relative_to(REPO_ROOT)}`,"
+             f"`python -m learning.sweep {sweep.path}`: base {bases},"
              f" {len(sweep.trials)} trials. Per trial group: mean ± std over seeds "
              f"[95 % bootstrap interval of the mean].", ""]
     def cell(c):
@@ -299,7 +313,7 @@ def run_sweep(sweep: Sweep, out: Path, cpus_per_trial: float | None = None,
                  include_dashboard=False, log_to_driver=False, ignore_reinit_error=True,
                  **({} if address else {"num_cpus": os.cpu_count() or 1}))
         task = ray.remote(num_cpus=cpus)(run_trial)
-        pending = {task.remote(str(sweep.base), t.overrides, str(out / t.name), sweep.protocols,
+        pending = {task.remote(str(t.base), t.overrides, str(out / t.name), sweep.protocols,
                                int(max(1, cpus))): t for t in todo}
         say(f"[sweep {sweep.name}] {len(todo)} trials on Ray "
             f"({address or 'local'}; {cpus:g} CPU each), {len(results)} done before")

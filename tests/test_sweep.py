@@ -49,6 +49,11 @@ def write(tmp_path, text):
      "learning_rat"),
     ("base: learning/config/train_tqc_hp.yaml\nseeds: [1]\nprotocols: [maze]\n", "protocols"),
     ("base: learning/config/train_tqc_hp.yaml\nseeds: [1]\ncpus_per_trial: 0\n", "cpus_per_trial"),
+    ("base: []\nseeds: [1]\n", "base"),
+    ("base: [learning/config/train_tqc_hp.yaml, learning/config/nope.yaml]\nseeds: [1]\n",
+     "base[1]"),
+    ("base: [learning/config/train_tqc_hp.yaml, learning/config/train_tqc_hp.yaml]\n"
+     "seeds: [1]\n", "base"),
 ])
 def test_a_bad_sweep_file_exits_2_with_one_line(tmp_path, text, needle):
     path = write(tmp_path, text)
@@ -66,6 +71,21 @@ grid: {env.domain_randomization: [false, true], gamma: [0.99, 0.995]}
 """))
     assert len(sweep.trials) == 12 and len({t.group for t in sweep.trials}) == 4
     assert len({t.name for t in sweep.trials}) == 12
+
+
+def test_several_bases_make_one_group_each_and_trials_start_seed_by_seed(tmp_path):
+    sweep = load_sweep(write(tmp_path, """
+base: [learning/config/train_tqc_hp.yaml, learning/config/train_tqc_ea.yaml]
+seeds: [1, 2]
+grid: {gamma: [0.98, 0.99]}
+"""))
+    assert [(t.base.name, t.seed) for t in sweep.trials] == [
+        ("train_tqc_hp.yaml", 1), ("train_tqc_hp.yaml", 1), ("train_tqc_ea.yaml", 1),
+        ("train_tqc_ea.yaml", 1), ("train_tqc_hp.yaml", 2), ("train_tqc_hp.yaml", 2),
+        ("train_tqc_ea.yaml", 2), ("train_tqc_ea.yaml", 2)]
+    assert sweep.trials[0].group == "train_tqc_hp,gamma=0.98"
+    assert sweep.trials[0].name == "train_tqc_hp_gamma_0.98-seed1"
+    assert len({t.name for t in sweep.trials}) == 8
 
 
 def test_the_table_gives_mean_std_and_a_bootstrap_interval_over_seeds(tmp_path):

@@ -1,8 +1,13 @@
-# TQC-HP for model mismatch (sweeps/robust_tqc_hp.yaml runs it over seeds): the shipped
+# TQC-HP for model mismatch (sweeps/robust_tqc.yaml runs it over seeds): the shipped
 # TQC-HP recipe, trained on a randomised vehicle with actuation delay, observing its
-# pose-error integral as well.
+# pose-error integral as well, and seeded by a demonstrator that tolerates the delay.
 base: learning/config/train_tqc_hp.yaml
 name: tqc-hp-robust
+demonstrations:
+  # The attitude-stiff PID's doubled angular inner loop chatters under 20-50 ms of delay
+  # (1140 W against 131 W): this one stiffens the angular outer loop and heave only
+  # (learning/pid_demonstrator.py --inner-angular 1 --inner-heave 1.5; docs/training.md).
+  demonstrator_gains: learning/config/pid_demo_hp_robust.yaml
 env:
   observation: integral          # + the pose-error integral near the goal (controller_node/task.py)
   domain_randomization: true     # a new model every episode, demonstrations included
