@@ -148,8 +148,9 @@ def group_metrics(name: str, vehicle: Vehicle) -> dict[str, float]:
     """One controller over every case, reduced per case group to its worst case:
     ``<group>: settled`` (the lowest settled fraction), ``<group>: hold m`` and
     ``<group>: hold rad`` (the largest mean final hold of settled episodes, nan where
-    none settled). What a sweep reports per seed (``learning.sweep``, protocol
-    ``robustness``)."""
+    none settled), ``<group>: t_s`` and ``<group>: power`` (the largest mean settling time
+    and mean power: the latency groups against ``nominal``). What a sweep reports per
+    seed (``learning.sweep``, protocol ``robustness``)."""
     power = PowerModel(vehicle.supply_voltage)
     by_group: dict[str, list[dict]] = {}
     for case in cases(vehicle):
@@ -160,6 +161,9 @@ def group_metrics(name: str, vehicle: Vehicle) -> dict[str, float]:
         holds = [r for r in results if r["settled"]]
         out[f"{group}: hold m"] = max((r["final_m"] for r in holds), default=float("nan"))
         out[f"{group}: hold rad"] = max((r["final_rad"] for r in holds), default=float("nan"))
+        out[f"{group}: t_s"] = max((r["settling_time_s"][0] for r in holds),
+                                   default=float("nan"))
+        out[f"{group}: power"] = max(r["mean_power_w"][0] for r in results)
     return out
 
 

@@ -51,6 +51,7 @@ from learning import REPO_ROOT
 PROTOCOLS = ("grid", "goals", "robustness")
 METRICS = ("rmse_x", "rmse_y", "rmse_z", "rmse_theta", "settling_time_s", "mean_power_w",
            "settled_fraction")
+ROBUSTNESS_COLUMNS = ("settled", "hold m", "hold rad", "t_s", "power")  # robustness.group_metrics
 BOOTSTRAP_SAMPLES = 10_000
 BOOTSTRAP_SEED = 0
 
@@ -252,17 +253,16 @@ def write_tables(sweep: Sweep, rows: list[dict], out: Path) -> Path:
     for protocol in sweep.protocols:
         if protocol == "robustness":  # one row per case group and trial group
             lines += [f"## Protocol: {protocol} (worst case of each case group)", "",
-                      "| group | case group | seeds | settled | hold m | hold rad |",
-                      "|---|---|---|---|---|---|"]
+                      "| group | case group | seeds | settled | hold m | hold rad | t_s (s) "
+                      "| power (W) |", "|---|---|---|---|---|---|---|---|"]
             robust = [r for r in rows if r["protocol"] == protocol]
             for group in dict.fromkeys(r["group"] for r in robust):
                 cells = {r["metric"]: r for r in robust if r["group"] == group}
                 for case_group in dict.fromkeys(m.split(": ")[0] for m in cells):
-                    three = [cells.get(f"{case_group}: {k}") for k in ("settled", "hold m",
-                                                                         "hold rad")]
-                    seeds = three[0]["seeds"]
+                    five = [cells.get(f"{case_group}: {k}") for k in ROBUSTNESS_COLUMNS]
+                    seeds = five[0]["seeds"]
                     lines.append(f"| {group} | {case_group} | {seeds} | " + " | ".join(
-                        cell(c) if c else "–" for c in three) + " |")
+                        cell(c) if c else "–" for c in five) + " |")
             lines.append("")
             continue
         lines += [f"## Protocol: {protocol}", "",

@@ -134,8 +134,10 @@ def test_the_robustness_protocol_reports_each_case_group_over_seeds(tmp_path):
     sweep = load_sweep(write(tmp_path, "base: learning/config/train_tqc_hp.yaml\n"
                                        "seeds: [1, 2]\nprotocols: [robustness]\n"))
     per_seed = [{"payload: settled": 1.0, "payload: hold m": 0.02, "payload: hold rad": 0.01,
+                 "payload: t_s": 6.0, "payload: power": 140.0,
                  "current: settled": 0.9, "current: hold m": 0.10, "current: hold rad": 0.02},
                 {"payload: settled": 0.8, "payload: hold m": 0.04, "payload: hold rad": 0.03,
+                 "payload: t_s": 6.4, "payload: power": 160.0,
                  "current: settled": 1.0, "current: hold m": float("nan"),
                  "current: hold rad": float("nan")}]
     results = {t.name: {"protocols": {"robustness": r}}
@@ -147,3 +149,5 @@ def test_the_robustness_protocol_reports_each_case_group_over_seeds(tmp_path):
     assert np.isnan(hold["mean"])  # a seed where nothing settled is not averaged away
     text = write_tables(sweep, rows, tmp_path).read_text()
     assert "| base | payload | 2 | 0.900 ± 0.141" in text and "| base | current | 2 |" in text
+    assert "| 6.200 ± 0.283 [6.000, 6.400] | 150.000 ± 14.142" in text
+    assert text.count("| base | current | 2 |") == 1 and "| – | – |" in text  # no t_s, power
