@@ -26,14 +26,14 @@ RUN =
 endif
 
 .PHONY: all venv run-sim run-mission test test-fast eval eval-goals eval-lcm front ship-results \
-        tune-pid ship-gains train-hp train-ea ship-policy sweep fig2 mcap lcmtypes spy replay \
+        tune-pid ship-gains train-hp train-ea ship-policy sweep ship-sweep fig2 mcap lcmtypes spy replay \
         bench bench-sim bench-power bench-controller bench-auth lint fit-power faults clean help
 
 help:
 	@echo "run:      run-sim run-mission MISSION=...   (CONTROLLER=... VEHICLE=... ARGS=...)"
 	@echo "test:     test test-fast faults lint"
 	@echo "evaluate: eval eval-goals eval-lcm front ship-results"
-	@echo "lab:      tune-pid ship-gains train-hp train-ea ship-policy POLICY=hp [VEHICLE=...] sweep SWEEP=... fig2"
+	@echo "lab:      tune-pid ship-gains train-hp train-ea ship-policy POLICY=hp [VEHICLE=...] sweep ship-sweep SWEEP=... fig2"
 	@echo "tools:    spy replay LOG=... mcap LOG=... lcmtypes fit-power bench bench-*"
 	@echo "ISOLATE=1 runs a target in a private network namespace (root)"
 
@@ -114,6 +114,11 @@ train-ea: $(STAMP)
 sweep: $(STAMP)
 	@test -n "$(SWEEP)" || (echo "make sweep: give SWEEP=sweeps/FILE.yaml" >&2; exit 2)
 	$(PY) -m learning.sweep "$(SWEEP)" $(ARGS)
+
+# SWEEP=FILE: the table of its trials finished so far into results/sweeps/ (trains nothing)
+ship-sweep: $(STAMP)
+	@test -n "$(SWEEP)" || (echo "make ship-sweep: give SWEEP=sweeps/FILE.yaml" >&2; exit 2)
+	$(PY) -m learning.sweep "$(SWEEP)" --finished-only --ship $(ARGS)
 
 # POLICY=hp|ea: copy the finished runs/tqc-<POLICY> into controller_node/models/
 ship-policy: $(STAMP)

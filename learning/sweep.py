@@ -26,7 +26,9 @@ in ``runs/sweeps/NAME/TRIAL/``, with ``result.json`` once it finished: a sweep s
 again skips those, so a killed sweep resumes where it stopped. The table
 ``runs/sweeps/NAME/table.md`` (and ``table.csv``) gives per trial group and protocol the
 mean, the standard deviation and a 95 % bootstrap interval over seeds of every Table II
-metric. A bad key or value exits 2 with one line.
+metric; ``--finished-only`` writes it from the trials finished so far, training nothing,
+and ``--ship`` copies it into ``results/sweeps/NAME.md`` (and ``.csv``). A bad key or
+value exits 2 with one line.
 """
 
 from __future__ import annotations
@@ -35,6 +37,7 @@ import csv
 import itertools
 import json
 import os
+import shutil
 import sys
 import time
 from dataclasses import dataclass
@@ -52,6 +55,7 @@ PROTOCOLS = ("grid", "goals", "robustness")
 METRICS = ("rmse_x", "rmse_y", "rmse_z", "rmse_theta", "settling_time_s", "mean_power_w",
            "settled_fraction")
 ROBUSTNESS_COLUMNS = ("settled", "hold m", "hold rad", "t_s", "power")  # robustness.group_metrics
+SHIPPED_DIR = REPO_ROOT / "results" / "sweeps"  # --ship: the tables the docs cite
 BOOTSTRAP_SAMPLES = 10_000
 BOOTSTRAP_SEED = 0
 
@@ -284,21 +288,22 @@ def write_tables(sweep: Sweep, rows: list[dict], out: Path) -> Path:
 
 # --- the driver -----------------------------------------------------------------------
 
+def finished_results(sweep: Sweep, out: Path) -> dict[str, dict]:
+    """The ``result.json`` of every trial that has one, by trial name."""
+    return {t.name: json.loads((out / t.name / "result.json").read_text())
+            for t in sweep.trials if (out / t.name / "result.json").is_file()}
+
+
 def run_sweep(sweep: Sweep, out: Path, cpus_per_trial: float | None = None,
               say=print) -> dict[str, dict]:
     import ray
 
     cpus = cpus_per_trial or sweep.cpus_per_trial
     out.mkdir(parents=True, exist_ok=True)
-    results: dict[str, dict] = {}
-    todo = []
-    for t in sweep.trials:
-        done = out / t.name / "result.json"
-        if done.is_file():
-            results[t.name] = json.loads(done.read_text())
-            say(f"[sweep {sweep.name}] {t.name}: done before, skipped")
-        else:
-            todo.append(t)
+    results = finished_results(sweep, out)
+    for name in results:
+        say(f"[sweep {sweep.name}] {name}: done before, skipped")
+    todo = [t for t in sweep.trials if t.name not in results]
     if todo:
         address = os.environ.get("RAY_ADDRESS")
         # The workers import this repository's packages: ship it to a cluster's nodes.
@@ -354,6 +359,10 @@ def main(argv=None) -> int:
                    help="CPUs per trial (default: the file's cpus_per_trial, else 1)")
     p.add_argument("--out", default=str(RUNS_DIR / "sweeps"),
                    help=f"where sweeps write (default {RUNS_DIR / 'sweeps'})")
+    p.add_argument("--finished-only", action="store_true",
+                   help="train nothing: the table of the trials finished so far")
+    p.add_argument("--ship", action="store_true",
+                   help="also copy the table into results/sweeps/NAME.md and .csv")
     args = p.parse_args(argv)
 
     def body():
@@ -361,11 +370,23 @@ def main(argv=None) -> int:
             raise ConfigError("--cpus-per-trial must be > 0")
         sweep = load_sweep(args.sweep)
         out = Path(args.out) / sweep.name
-        results = run_sweep(sweep, out, args.cpus_per_trial,
-                            say=lambda line: print(line, flush=True))
+        say = lambda line: print(line, flush=True)  # noqa: E731
+        if args.finished_only:
+            results = finished_results(sweep, out)
+            say(f"[sweep {sweep.name}] {len(results)}/{len(sweep.trials)} trials finished")
+            if not results:
+                raise ConfigError(f"sweep {sweep.name}: no trial in {out} has finished")
+        else:
+            results = run_sweep(sweep, out, args.cpus_per_trial, say=say)
         table = write_tables(sweep, aggregate(sweep, results), out)
         print(table.read_text())
         print(f"[sweep {sweep.name}] table: {table} and {table.with_suffix('.csv')}")
+        if args.ship:
+            SHIPPED_DIR.mkdir(parents=True, exist_ok=True)
+            for suffix in (".md", ".csv"):
+                shutil.copyfile(table.with_suffix(suffix),
+                                SHIPPED_DIR / f"{sweep.name}{suffix}")
+            print(f"[sweep {sweep.name}] shipped: {SHIPPED_DIR / sweep.name}.md and .csv")
         return 0
 
     return run_main("learning.sweep", body)

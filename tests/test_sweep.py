@@ -151,3 +151,24 @@ def test_the_robustness_protocol_reports_each_case_group_over_seeds(tmp_path):
     assert "| base | payload | 2 | 0.900 ± 0.141" in text and "| base | current | 2 |" in text
     assert "| 6.200 ± 0.283 [6.000, 6.400] | 150.000 ± 14.142" in text
     assert text.count("| base | current | 2 |") == 1 and "| – | – |" in text  # no t_s, power
+
+
+def test_finished_only_tables_the_finished_trials_and_ship_copies_the_table(tmp_path,
+                                                                          monkeypatch):
+    import learning.sweep as sweep_module
+
+    path = write(tmp_path, "name: part\nbase: learning/config/train_tqc_hp.yaml\n"
+                           "seeds: [1, 2, 3]\n")
+    out = tmp_path / "out"
+    r = run_cli("-m", "learning.sweep", str(path), "--out", str(out), "--finished-only")
+    assert r.returncode == 2 and "no trial" in r.stderr and len(r.stderr.splitlines()) == 1
+    grid = {m: 0.3 for m in sweep_module.METRICS}
+    for seed in (1, 3):  # seed 2 still training: no result.json
+        (out / "part" / f"base-seed{seed}").mkdir(parents=True)
+        (out / "part" / f"base-seed{seed}" / "result.json").write_text(
+            json.dumps({"seed": seed, "protocols": {"grid": grid}}))
+    monkeypatch.setattr(sweep_module, "SHIPPED_DIR", tmp_path / "shipped")
+    assert sweep_module.main([str(path), "--out", str(out), "--finished-only", "--ship"]) == 0
+    shipped = (tmp_path / "shipped" / "part.md").read_text()
+    assert "| base | 2 | 0.300 ± 0.000" in shipped
+    assert (tmp_path / "shipped" / "part.csv").read_text().startswith("group,protocol")

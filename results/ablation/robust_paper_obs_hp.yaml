@@ -1,5 +1,5 @@
-# train_tqc_hp_robust.yaml without the integral: the paper's 20-dim observation.
-base: learning/config/train_tqc_hp_robust.yaml
+# robust_stiff_demo_hp.yaml without the integral: the paper's 20-dim observation.
+base: results/ablation/robust_stiff_demo_hp.yaml
 name: robust-paper-obs-hp
 env:
   observation: paper
