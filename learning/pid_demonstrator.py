@@ -16,7 +16,10 @@ attitude and heave loops of the cascade (``controller_node.pid``):
 
 On the BlueROV2 Heavy the MOLA factors make the inner loops chatter (635 W against the
 tuned PID's 85 W on its grid); its demonstrator keeps the angular inner loop and
-stiffens heave by 1.5 (``pid_demo_hp_bluerov2_heavy.yaml``).
+stiffens heave by 1.5 (``pid_demo_hp_bluerov2_heavy.yaml``). On MOLA the doubled angular
+inner loop chatters under actuation delay (1140 W at 20-30 ms against 137 W): the robust
+TQC-HP's demonstrator takes the same factors as the BlueROV2's
+(``--inner-angular 1 --inner-heave 1.5``, ``pid_demo_hp_robust.yaml``).
 
 It is a demonstrator, not the baseline: Table II's PID stays the tuned one. Prints both
 on the vehicle's 729 grid (in-process, the paper's metrics) and writes the gains file.
