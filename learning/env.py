@@ -45,6 +45,11 @@ class EnvConfig:
     #: [low, high] s: each step's command reaches the thrusters U(low, high) into the step
     #: (drawn per environment and step; ``core.step``'s actuation delay). [0, 0]: none.
     actuation_delay_s: tuple = (0.0, 0.0)
+    #: ``{delay_s: [low, high], jitter_s: j}``: each episode's delay U(low, high), each
+    #: step's command reaching the thrusters that delay + U(0, j) into its step, as the
+    #: evaluation's ``Latency`` (a steady delay with jitter, per environment). Instead of
+    #: ``actuation_delay_s``; ``None``: off.
+    latency: dict | None = None
     #: 'paper' (the 20 entries) or 'integral' (+ the pose-error integral, task.py)
     observation: str = "paper"
 
@@ -79,6 +84,24 @@ class EnvConfig:
                 or not 0.0 <= d[0] <= d[1] <= CONTROL_PERIOD_S):
             raise ValueError(f"actuation_delay_s must be [low, high] with 0 <= low <= high <= "
                              f"{CONTROL_PERIOD_S} s, got {d!r}")
+        if self.latency is not None:
+            self._validate_latency()
+
+    def _validate_latency(self) -> None:
+        lat = self.latency
+        expected = ("must be {delay_s: [low, high], jitter_s: j} with 0 <= low <= high and "
+                    f"high + j <= {CONTROL_PERIOD_S} s")
+        if not isinstance(lat, dict) or set(lat) != {"delay_s", "jitter_s"}:
+            raise ValueError(f"latency {expected}, got {lat!r}")
+        d, j = lat["delay_s"], lat["jitter_s"]
+        numbers = (list(d) if isinstance(d, (list, tuple)) else [d]) + [j]
+        if (not isinstance(d, (list, tuple)) or len(d) != 2 or not all(
+                isinstance(v, (int, float)) and not isinstance(v, bool) for v in numbers)
+                or not (0.0 <= d[0] <= d[1] and 0.0 <= j and d[1] + j <= CONTROL_PERIOD_S)):
+            raise ValueError(f"latency {expected}, got {lat!r}")
+        if self.actuation_delay_s[1] > 0:
+            raise ValueError("latency and actuation_delay_s are two models of one delay: "
+                             "give one")
 
 
 def _randomize(params: core.Params, vehicle: Vehicle, idx: np.ndarray, rng, spread: dict):
@@ -126,6 +149,7 @@ class AUVBatch:
             else None
         self.steps = np.zeros(n, dtype=int)
         self.episode_return = np.zeros(n)
+        self.episode_delay = np.zeros(n)  # s, with ``latency``: this episode's steady part
 
     def reset_indices(self, idx: np.ndarray) -> None:
         if len(idx) == 0:
@@ -144,11 +168,22 @@ class AUVBatch:
         if self.config.domain_randomization:
             _randomize(self.params, self.vehicle, np.asarray(idx), self.rng,
                        self.config.randomization)
+        if self.config.latency is not None:  # drawn only when asked: the stream stays
+            low, high = self.config.latency["delay_s"]
+            self.episode_delay[idx] = self.rng.uniform(low, high, len(idx))
 
     def observe(self) -> np.ndarray:
         s = self.state
         return task.observation(s.position, s.quaternion, s.nu, self.prev_action, self.goal,
                                 task.GOAL_QUATERNION, self.integral)
+
+    def _delay(self) -> np.ndarray | None:
+        """This step's actuation delay per environment (s), or None without one."""
+        if self.config.latency is not None:
+            jitter = self.rng.uniform(0.0, self.config.latency["jitter_s"], self.n)
+            return np.minimum(CONTROL_PERIOD_S, self.episode_delay + jitter)
+        low, high = self.config.actuation_delay_s
+        return self.rng.uniform(low, high, self.n) if high > 0 else None
 
     def step(self, action: np.ndarray):
         action = np.clip(np.asarray(action, dtype=float).reshape(self.n, task.ACT_DIM), -1, 1)
@@ -157,11 +192,11 @@ class AUVBatch:
             self.integral = task.integrate_error(self.integral, s.position, s.quaternion,
                                                  self.goal, task.GOAL_QUATERNION,
                                                  CONTROL_PERIOD_S)
-        low, high = self.config.actuation_delay_s
-        if high > 0:
+        delay = self._delay()
+        if delay is not None:
             self.state = core.step(self.state, task.action_to_pwm(action), self.params,
                                    pwm_before=task.action_to_pwm(self.prev_action),
-                                   delay_s=self.rng.uniform(low, high, self.n))
+                                   delay_s=delay)
         else:
             self.state = core.step(self.state, task.action_to_pwm(action), self.params)
         e_p, e_theta = task.pose_error(self.state.position, self.state.quaternion, self.goal,

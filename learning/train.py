@@ -53,7 +53,7 @@ _OPTIONAL = {"top_quantiles_to_drop_per_net", "n_quantiles", "n_critics", "ent_c
              "action_noise_std", "max_wall_time_s", "init_from", "learning_rate_final",
              "normalize_observations", "demonstrations", "n_steps", "target_entropy"}
 _ENV_KEYS = {"reward", "reward_scale", "start_distribution", "domain_randomization", "vehicle",
-             "actuation_delay_s", "observation", "randomization"}
+             "actuation_delay_s", "latency", "observation", "randomization"}
 
 
 def merged(base: dict, override: dict) -> dict:
@@ -146,6 +146,11 @@ def _check_env(env: dict, c: Checker) -> None:
             c.fail(f"env.{key}", str(err))
     if "domain_randomization" in env:
         c.boolean(env["domain_randomization"], "env.domain_randomization")
+    if "latency" in env and "actuation_delay_s" in env:  # each alone passed above
+        try:
+            EnvConfig(latency=env["latency"], actuation_delay_s=env["actuation_delay_s"]).validate()
+        except ValueError as err:
+            c.fail("env.latency", str(err))
 
 
 def load_config(path: str, overrides: list[str] = ()) -> dict:

@@ -16,6 +16,9 @@ from sim_node import core
     ("env.actuation_delay_s=[0.03, 0.02]", "env.actuation_delay_s"),
     ("env.actuation_delay_s=[0.0, 0.2]", "env.actuation_delay_s"),
     ("env.actuation_delay_s=0.02", "env.actuation_delay_s"),
+    ("env.latency={delay_s: [0.0, 0.045], jitter_s: 0.01}", "env.latency"),
+    ("env.latency={delay_s: 0.02, jitter_s: 0.01}", "env.latency"),
+    ("env.latency={delay_s: [0.0, 0.02]}", "env.latency"),
     ("env.vehicle=submarine", "env.vehicle"),
     ("env.reward=tqc-hpp", "env.reward"),
     ("env.domain_randomization=maybe", "env.domain_randomization"),
@@ -30,6 +33,38 @@ def test_a_bad_training_option_exits_2_with_one_line(override, needle):
     lines = r.stderr.strip().splitlines()
     assert r.returncode == 2 and len(lines) == 1, r.stderr
     assert needle in lines[0]
+
+
+def test_latency_and_a_per_step_delay_together_exit_2_naming_latency():
+    r = run_cli("-m", "learning.train", "--config", "learning/config/train_tqc_hp_robust.yaml",
+                "--set", "env.latency={delay_s: [0.0, 0.02], jitter_s: 0.01}")
+    lines = r.stderr.strip().splitlines()
+    assert r.returncode == 2 and len(lines) == 1 and "env.latency" in lines[0], r.stderr
+
+
+def test_latency_holds_a_delay_per_episode_and_jitters_it_per_step():
+    """``env.latency``: the episode's delay U(low, high), each step + U(0, jitter), and the
+    env's step is the core's delayed step with those draws."""
+    config = EnvConfig(latency={"delay_s": [0.01, 0.04], "jitter_s": 0.01})
+    batch = AUVBatch(64, config, seed=3)
+    batch.reset_indices(np.arange(64))
+    held = batch.episode_delay.copy()
+    assert np.all((held >= 0.01) & (held <= 0.04)) and held.std() > 0.005
+    action = np.full((64, task.ACT_DIM), 0.3)
+    for _ in range(3):
+        start, before = batch.state, batch.prev_action.copy()
+        draws = batch.rng.bit_generator.state
+        delay = batch._delay()
+        assert np.all((delay >= held) & (delay <= held + 0.01))
+        batch.rng.bit_generator.state = draws
+        batch.step(action)
+        ref = core.step(start, task.action_to_pwm(action), batch.params,
+                        pwm_before=task.action_to_pwm(before), delay_s=delay)
+        np.testing.assert_array_equal(batch.state.x, ref.x)
+    np.testing.assert_array_equal(batch.episode_delay, held)  # steady within the episode
+    batch.reset_indices(np.arange(32))
+    assert np.all(batch.episode_delay[:32] != held[:32])
+    np.testing.assert_array_equal(batch.episode_delay[32:], held[32:])
 
 
 def test_the_env_applies_each_action_late_by_its_delay():
