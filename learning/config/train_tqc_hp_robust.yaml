@@ -13,4 +13,7 @@ env:
   domain_randomization: true     # a new model every episode, demonstrations included
   randomization: {mass: 0.15, buoyancy: 0.15, damping: 0.15, thrust: 0.15,
                   current: 0.2, failed_thruster: 0.2}
-  actuation_delay_s: [0.0, 0.05] # each command reaches the thrusters 0-50 ms into its step
+  # A steady delay per episode, 0-40 ms, plus 0-10 ms of jitter per step: a delay drawn
+  # anew every step averages out, and that policy chatters at a steady 40-50 ms
+  # (results/ablation/robust_step_delay_hp.yaml).
+  latency: {delay_s: [0.0, 0.04], jitter_s: 0.01}
