@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import csv
 import json
+import os
 import subprocess
 import sys
 import time
@@ -281,6 +282,13 @@ def make_model(cfg: dict, env, tensorboard_dir: str | None):
     return LabTD3("MlpPolicy", env, action_noise=noise, **common)
 
 
+def _write_aside(write, path: Path) -> None:
+    """``write(tmp)`` to a sibling with the same suffix, then move it onto ``path``."""
+    tmp = path.with_name(f".{path.stem}.partial{path.suffix}")
+    write(tmp)
+    os.replace(tmp, path)
+
+
 PROGRESS_COLUMNS = ["env_steps", "wall_s", "episodes", "ep_reward_mean100", "ep_reward_last",
                     "critic_loss", "actor_loss", "ent_coef"]
 
@@ -357,15 +365,18 @@ class ProgressCSV(BaseCallback):
         sys.stderr.flush()
 
     def checkpoint(self, steps: int) -> None:
+        """Model, replay buffer (and normaliser), then ``checkpoint.json``; each file is
+        written aside and moved into place, so a run killed while writing keeps its last
+        whole checkpoint."""
         out = self.out
-        self.model.save(out / "checkpoint.zip")
-        self.model.save_replay_buffer(out / "replay_buffer.pkl")
+        _write_aside(self.model.save, out / "checkpoint.zip")
+        _write_aside(self.model.save_replay_buffer, out / "replay_buffer.pkl")
         if self.normalizer is not None:
-            self.normalizer.save(out / NORMALIZER_FILE)
+            _write_aside(self.normalizer.save, out / NORMALIZER_FILE)
         wall_s = round(self.wall_s(), 1)
         # No commit here: the run's commit lives in RUN_START_FILE only.
-        (out / "checkpoint.json").write_text(json.dumps({
-            "env_steps": steps, "wall_time_s": wall_s}))
+        _write_aside(lambda path: path.write_text(json.dumps({
+            "env_steps": steps, "wall_time_s": wall_s})), out / "checkpoint.json")
         # A weights-only snapshot per checkpoint: the learning curve on the 729 grid
         # (wall time to beat the PID) is measured from these.
         export(self.model, snapshot_file(out, steps),

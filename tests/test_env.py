@@ -119,6 +119,7 @@ def test_training_checkpoints_and_resumes(tmp_path):
     assert train.main(["--config", str(path), "--out", str(out)]) == 0
     first = json.loads((out / "checkpoint.json").read_text())
     assert (out / "vecnormalize.pkl").exists()
+    assert not list(out.glob(".*partial*"))  # every file written aside was moved into place
     assert first["env_steps"] >= 800 and first["wall_time_s"] > 0
     assert train.main(["--config", str(path), "--out", str(out), "--resume",
                        "--total-steps", "3200"]) == 0
