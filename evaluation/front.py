@@ -45,7 +45,7 @@ def main(argv=None) -> int:
     p = OneLineArgumentParser(prog="evaluation.front", description=__doc__.split("\n\n")[0])
     p.add_argument("--scales", default=",".join(str(s) for s in DEFAULT_SCALES),
                    help="ν_max scales, comma-separated (default 0.4 to 1.2 by 0.1)")
-    p.add_argument("--policies", default="tqc-hp,tqc-ea", help="policies to place on the front")
+    p.add_argument("--policies", default="tqc-hp,tqc-ea", help="policies to place on the front: shipped names or policy files")
     p.add_argument("--out", default=str(RUNS_DIR / "eval"), help="output folder")
     args = p.parse_args(argv)
 
@@ -67,7 +67,9 @@ def main(argv=None) -> int:
                 family[f"PID {label} ×{s:g}"] = point(c, vehicle, power)
                 print(f"front: PID {label} ×{s:g}: {family[f'PID {label} ×{s:g}']['power']:.1f} W",
                       flush=True)
-        policies = {n.upper(): point(load_controller(n, vehicle), vehicle, power)
+        from evaluation.__main__ import LABELS
+
+        policies = {LABELS.get(n, n): point(load_controller(n, vehicle), vehicle, power)
                     for n in args.policies.split(",") if n}
         out = Path(args.out)
         out.mkdir(parents=True, exist_ok=True)
