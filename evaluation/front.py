@@ -45,7 +45,8 @@ def main(argv=None) -> int:
     p = OneLineArgumentParser(prog="evaluation.front", description=__doc__.split("\n\n")[0])
     p.add_argument("--scales", default=",".join(str(s) for s in DEFAULT_SCALES),
                    help="ν_max scales, comma-separated (default 0.4 to 1.2 by 0.1)")
-    p.add_argument("--policies", default="tqc-hp,tqc-ea", help="policies to place on the front: shipped names or policy files")
+    p.add_argument("--policies", default="tqc-hp,tqc-ea",
+                   help="policies to place on the front: shipped names or policy files")
     p.add_argument("--out", default=str(RUNS_DIR / "eval"), help="output folder")
     args = p.parse_args(argv)
 
