@@ -241,15 +241,20 @@ def aggregate(sweep: Sweep, results: dict[str, dict]) -> list[dict]:
     return rows
 
 
-def write_tables(sweep: Sweep, rows: list[dict], out: Path) -> Path:
+def write_tables(sweep: Sweep, rows: list[dict], out: Path, finished: int | None = None) -> Path:
+    """``table.csv`` and ``table.md`` in ``out``; ``finished``: how many trials the rows
+    hold, where fewer than the sweep's."""
     with (out / "table.csv").open("w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]) if rows else ["group"])
         w.writeheader()
         w.writerows(rows)
     bases = ", ".join(f"`{b.relative_to(REPO_ROOT)}`" for b in sweep.bases)
+    trials = (f"{finished} of {len(sweep.trials)} trials finished"
+              if finished is not None and finished < len(sweep.trials)
+              else f"{len(sweep.trials)} trials")
     lines = [f"# Sweep {sweep.name}", "",
              f"`python -m learning.sweep {sweep.path}`: base {bases},"
-             f" {len(sweep.trials)} trials. Per trial group: mean ± std over seeds "
+             f" {trials}. Per trial group: mean ± std over seeds "
              f"[95 % bootstrap interval of the mean].", ""]
     def cell(c):
         return f"{c['mean']:.3f} ± {c['std']:.3f} [{c['ci95_low']:.3f}, {c['ci95_high']:.3f}]"
@@ -378,7 +383,7 @@ def main(argv=None) -> int:
                 raise ConfigError(f"sweep {sweep.name}: no trial in {out} has finished")
         else:
             results = run_sweep(sweep, out, args.cpus_per_trial, say=say)
-        table = write_tables(sweep, aggregate(sweep, results), out)
+        table = write_tables(sweep, aggregate(sweep, results), out, len(results))
         print(table.read_text())
         print(f"[sweep {sweep.name}] table: {table} and {table.with_suffix('.csv')}")
         if args.ship:

@@ -170,5 +170,5 @@ def test_finished_only_tables_the_finished_trials_and_ship_copies_the_table(tmp_
     monkeypatch.setattr(sweep_module, "SHIPPED_DIR", tmp_path / "shipped")
     assert sweep_module.main([str(path), "--out", str(out), "--finished-only", "--ship"]) == 0
     shipped = (tmp_path / "shipped" / "part.md").read_text()
-    assert "| base | 2 | 0.300 ± 0.000" in shipped
+    assert "| base | 2 | 0.300 ± 0.000" in shipped and "2 of 3 trials finished" in shipped
     assert (tmp_path / "shipped" / "part.csv").read_text().startswith("group,protocol")
