@@ -37,7 +37,7 @@ def test_a_bad_training_option_exits_2_with_one_line(override, needle):
 
 def test_latency_and_a_per_step_delay_together_exit_2_naming_latency():
     r = run_cli("-m", "learning.train", "--config", "learning/config/train_tqc_hp_robust.yaml",
-                "--set", "env.latency={delay_s: [0.0, 0.02], jitter_s: 0.01}")
+                "--set", "env.actuation_delay_s=[0.0, 0.05]")  # the config has env.latency
     lines = r.stderr.strip().splitlines()
     assert r.returncode == 2 and len(lines) == 1 and "env.latency" in lines[0], r.stderr
 
