@@ -74,14 +74,11 @@ class EnvConfig:
                              f"{sorted(DEFAULT_RANDOMIZATION)}, got {r!r}")
         for key, value in r.items():
             upper = 1.0 if key in ("failed_thruster", "current") else 0.9
-            if not isinstance(value, (int, float)) or isinstance(value, bool) or not (
-                    0.0 <= value <= upper):
+            if not _is_number(value) or not 0.0 <= value <= upper:
                 raise ValueError(f"randomization.{key} must be a number in [0, {upper}], "
                                  f"got {value!r}")
         d = self.actuation_delay_s
-        if (not isinstance(d, (list, tuple)) or len(d) != 2
-                or not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in d)
-                or not 0.0 <= d[0] <= d[1] <= CONTROL_PERIOD_S):
+        if not _is_interval(d, CONTROL_PERIOD_S):
             raise ValueError(f"actuation_delay_s must be [low, high] with 0 <= low <= high <= "
                              f"{CONTROL_PERIOD_S} s, got {d!r}")
         if self.latency is not None:
@@ -94,14 +91,22 @@ class EnvConfig:
         if not isinstance(lat, dict) or set(lat) != {"delay_s", "jitter_s"}:
             raise ValueError(f"latency {expected}, got {lat!r}")
         d, j = lat["delay_s"], lat["jitter_s"]
-        numbers = (list(d) if isinstance(d, (list, tuple)) else [d]) + [j]
-        if (not isinstance(d, (list, tuple)) or len(d) != 2 or not all(
-                isinstance(v, (int, float)) and not isinstance(v, bool) for v in numbers)
-                or not (0.0 <= d[0] <= d[1] and 0.0 <= j and d[1] + j <= CONTROL_PERIOD_S)):
+        if not (_is_number(j) and 0.0 <= j and _is_interval(d, CONTROL_PERIOD_S)
+                and d[1] + j <= CONTROL_PERIOD_S):
             raise ValueError(f"latency {expected}, got {lat!r}")
         if self.actuation_delay_s[1] > 0:
             raise ValueError("latency and actuation_delay_s are two models of one delay: "
                              "give one")
+
+
+def _is_number(value) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def _is_interval(value, upper: float) -> bool:
+    """``value`` is [low, high] of numbers with 0 <= low <= high <= ``upper``."""
+    return (isinstance(value, (list, tuple)) and len(value) == 2
+            and all(_is_number(v) for v in value) and 0.0 <= value[0] <= value[1] <= upper)
 
 
 def _randomize(params: core.Params, vehicle: Vehicle, idx: np.ndarray, rng, spread: dict):
