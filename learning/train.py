@@ -594,10 +594,10 @@ def snapshot_gradient_steps(cfg: dict, steps: int) -> int:
     return max(0, batched_steps - 1) * cfg["gradient_steps"]
 
 
-def ship(run_dir: Path, models_dir: Path = MODELS_DIR, name: str | None = None,
+def ship(run_dir: Path, models_dir: Path | None = None, name: str | None = None,
          snapshot: int | None = None, cfg: dict | None = None) -> Path:
     """Copy a finished run's weights-only policy, metadata, config and curve into the
-    shipped policies (controller_node/models/);
+    shipped policies (``models_dir``, by default controller_node/models/);
     ``name`` ships it as another policy (e.g. a fine-tuning stage as ``tqc-ea``), keeping
     the run's own name in meta.json as ``run_name``. ``snapshot`` (env steps) ships the
     run's snapshot from that checkpoint instead, as if training had stopped there; ``cfg``
@@ -620,7 +620,8 @@ def ship(run_dir: Path, models_dir: Path = MODELS_DIR, name: str | None = None,
                                     float(snap["wall_time_s"])),
                 "stopped_at_snapshot": True}
         progress = _progress_until(run_dir, snapshot)
-    if name and name != meta["name"]:
+    renamed = bool(name) and name != meta["name"]
+    if renamed:
         meta = {**meta, "run_name": meta["name"], "name": name,
                 "config": {**meta["config"], "name": name}}
     folder = meta["name"].replace("-", "_")
@@ -629,11 +630,14 @@ def ship(run_dir: Path, models_dir: Path = MODELS_DIR, name: str | None = None,
 
         vehicle = load_vehicle(meta["config"].get("env", {}).get("vehicle", "mola")).name
         folder = shipped_policy_path(meta["name"], vehicle).parent.name
-    dest = models_dir / folder
+    dest = (models_dir or MODELS_DIR) / folder
     dest.mkdir(parents=True, exist_ok=True)
     if progress is None:
-        for f in ("policy.safetensors", "progress.csv"):
-            shutil.copy2(run_dir / f, dest / f)
+        shutil.copy2(run_dir / "progress.csv", dest / "progress.csv")
+        if renamed:  # the file's own record says what meta.json says
+            policy_export.restamp(policy_src, dest / "policy.safetensors", meta)
+        else:
+            shutil.copy2(policy_src, dest / "policy.safetensors")
     else:
         policy_export.restamp(policy_src, dest / "policy.safetensors", meta)
         (dest / "progress.csv").write_text(progress)
@@ -664,7 +668,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--ship-snapshot", type=int, default=None, metavar="ENV_STEPS",
                         help="no training: ship the run's snapshot from that checkpoint")
     parser.add_argument("--ship-as", default=None, metavar="NAME",
-                        help="ship under this policy name (e.g. tqc-hp) instead of the run's")
+                        help="ship under this policy name (e.g. tqc-hp) instead of the config's")
     args = parser.parse_args(argv)
 
     def body():
@@ -677,14 +681,14 @@ def main(argv: list[str] | None = None) -> int:
         if args.ship + args.ship_checkpoint + (args.ship_snapshot is not None) > 1:
             raise ConfigError("--ship, --ship-checkpoint and --ship-snapshot: choose one")
         if args.ship:
-            print(f"shipped to {ship(out, name=args.ship_as)}")
+            print(f"shipped to {ship(out, name=args.ship_as or cfg['name'])}")
             return 0
         if args.ship_checkpoint:
             export_checkpoint(cfg, out)
-            print(f"shipped checkpoint to {ship(out, name=args.ship_as)}")
+            print(f"shipped checkpoint to {ship(out, name=args.ship_as or cfg['name'])}")
             return 0
         if args.ship_snapshot is not None:
-            dest = ship(out, name=args.ship_as, snapshot=args.ship_snapshot, cfg=cfg)
+            dest = ship(out, name=args.ship_as or cfg["name"], snapshot=args.ship_snapshot, cfg=cfg)
             print(f"shipped the snapshot at {args.ship_snapshot} env steps to {dest}")
             return 0
         train(cfg, out, args.resume)

@@ -177,6 +177,31 @@ def test_a_snapshot_ships_as_if_training_had_stopped_there(tmp_path, capsys):
     assert len(err) == 1 and "123" in err[0] and str(n) in err[0]
 
 
+def test_ship_names_the_policy_after_its_config_and_keeps_the_runs_name(tmp_path, monkeypatch,
+                                                                          capsys):
+    """A sweep trial runs under its own name (``--set name=...``); ``--config RECIPE --out
+    TRIAL --ship`` ships it as the recipe's policy, the trial's name kept as run_name."""
+    import json
+
+    from learning import train
+
+    path = tmp_path / "cfg.yaml"
+    tiny_training_config(path, total_env_steps=400, learning_starts=200, name="recipe")
+    out = tmp_path / "trial"
+    assert train.main(["--config", str(path), "--out", str(out),
+                       "--set", "name=sweep-recipe-seed1"]) == 0
+    monkeypatch.setattr(train, "MODELS_DIR", tmp_path / "models")
+    assert train.main(["--config", str(path), "--out", str(out), "--ship"]) == 0
+    meta = json.loads((tmp_path / "models" / "recipe" / "meta.json").read_text())
+    assert meta["name"] == meta["config"]["name"] == "recipe"
+    assert meta["run_name"] == "sweep-recipe-seed1"
+    shipped = MLPPolicy.load(tmp_path / "models" / "recipe" / "policy.safetensors")
+    assert shipped.metadata == meta  # the file's own record says what meta.json says
+    obs = np.random.default_rng(4).uniform(-1, 1, (50, 20))
+    np.testing.assert_array_equal(shipped(obs), MLPPolicy.load(out / "policy.safetensors")(obs))
+    capsys.readouterr()
+
+
 def test_wall_time_budget_stops_training_early(tmp_path, monkeypatch):
     """max_wall_time_s stops the run early; meta.json records the commit the run started
     from, not the one checked out when it ended (a run of an hour outlives commits)."""

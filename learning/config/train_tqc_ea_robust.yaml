@@ -1,10 +1,13 @@
-# TQC-EA for model mismatch: the shipped TQC-EA recipe on the randomised vehicle of
-# train_tqc_hp_robust.yaml, with actuation delay and the integral observation.
+# TQC-EA for model mismatch (sweeps/robust_tqc.yaml runs it over seeds): the shipped TQC-EA
+# recipe on the randomised vehicle of train_tqc_hp_robust.yaml, with its steady delay and the
+# integral observation, and a thruster failed in 3 of 10 episodes rather than 2.
 base: learning/config/train_tqc_ea.yaml
 name: tqc-ea-robust
 env:
   observation: integral
   domain_randomization: true
   randomization: {mass: 0.15, buoyancy: 0.15, damping: 0.15, thrust: 0.15,
-                  current: 0.2, failed_thruster: 0.2}
-  actuation_delay_s: [0.0, 0.05]
+                  current: 0.2, failed_thruster: 0.3}
+  # A steady delay per episode, 0-40 ms, plus 0-10 ms of jitter per step
+  # (train_tqc_hp_robust.yaml; results/ablation/robust_step_delay_ea.yaml draws it per step).
+  latency: {delay_s: [0.0, 0.04], jitter_s: 0.01}
