@@ -251,7 +251,7 @@ def write_tables(sweep: Sweep, rows: list[dict], out: Path, finished: int | None
     bases = ", ".join(f"`{b.relative_to(REPO_ROOT)}`" for b in sweep.bases)
     trials = (f"{finished} of {len(sweep.trials)} trials finished"
               if finished is not None and finished < len(sweep.trials)
-              else f"{len(sweep.trials)} trials")
+              else f"{len(sweep.trials)} trial{'s' * (len(sweep.trials) != 1)}")
     lines = [f"# Sweep {sweep.name}", "",
              f"`python -m learning.sweep {sweep.path}`: base {bases},"
              f" {trials}. Per trial group: mean ± std over seeds "
