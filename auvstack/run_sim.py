@@ -1,6 +1,6 @@
 """``make run-sim``: launch sim + controller + power monitor, fly the Fig. 3 run, report.
 
-    python -m auvstack.run_sim [--controller pid|tqc-hp|tqc-ea|PATH] [--vehicle ...]
+    python -m auvstack.run_sim [--controller pid|tqc-hp|tqc-ea|...|PATH] [--vehicle ...]
                                [--foxglove] [--auth-key FILE] [--lcm-url URL]
 
 The launch file is ``launch/sim.yaml`` with ``controller:=...``; everything is recorded

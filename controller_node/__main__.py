@@ -22,7 +22,8 @@ def main(argv=None) -> int:
     p = OneLineArgumentParser(prog=PROG, description=__doc__)
     add_lcm_arguments(p)
     p.add_argument("--controller", default="pid",
-                   help="pid, tqc-hp, tqc-ea, or PATH (.safetensors policy or .yaml PID gains)")
+                   help="pid, tqc-hp, tqc-ea, tqc-hp-robust, tqc-ea-robust, or PATH "
+                        "(.safetensors policy or .yaml PID gains)")
     p.add_argument("--clock", choices=["wall", "sim"], default="wall",
                    help="wall: own 20 Hz timer (hardware, run-sim); sim: one step per SIM_TICK")
     p.add_argument("--nav", choices=["ground-truth", "dead-reckoning"], default="ground-truth",

@@ -18,7 +18,8 @@ from controller_node.pid import CascadedPID, load_gains, tuned_gains_path
 from controller_node.policy_export import MLPPolicy
 
 MODELS_DIR = Path(__file__).resolve().parent / "models"  # package data: in every install
-POLICY_NAMES = ("tqc-hp", "tqc-ea")
+#: The paper's two policies, and the same two trained for model mismatch (docs/training.md).
+POLICY_NAMES = ("tqc-hp", "tqc-ea", "tqc-hp-robust", "tqc-ea-robust")
 
 
 def shipped_policy_path(name: str, vehicle_name: str = "mola") -> Path:
@@ -131,7 +132,7 @@ def check_vehicle(policy: MLPPolicy, source: str, vehicle: Vehicle,
 
 def load_controller(spec: str, vehicle: Vehicle, allow_vehicle_mismatch: bool = False
                     ) -> Controller:
-    """``pid``, ``tqc-hp``, ``tqc-ea`` (the vehicle's own shipped policy,
+    """``pid``, a name in :data:`POLICY_NAMES` (the vehicle's own shipped policy,
     :func:`shipped_policy_path`), a policy ``PATH.safetensors`` or a gains ``PATH.yaml``.
     A policy trained for another vehicle than ``vehicle`` is refused (:func:`check_vehicle`)."""
     if spec == "pid":
@@ -139,10 +140,10 @@ def load_controller(spec: str, vehicle: Vehicle, allow_vehicle_mismatch: bool = 
     if spec in POLICY_NAMES:
         path = shipped_policy_path(spec, vehicle.name)
         if not path.exists():
+            recipe = f"learning/config/train_{path.parent.name}.yaml"
             raise ConfigError(f"controller '{spec}': no shipped policy for {vehicle.name} "
-                              f"(train it with `make train-{spec.split('-')[1]} "
-                              f"VEHICLE={vehicle.name.lower()}`, then ship it)",
-                              source=str(path))
+                              f"(train it: `python -m learning.train --config {recipe}`, "
+                              f"then the same with --ship)", source=str(path))
         policy = MLPPolicy.load(path)
         check_vehicle(policy, str(path), vehicle, allow_vehicle_mismatch)
         return PolicyController(policy, spec.upper())
@@ -156,5 +157,5 @@ def load_controller(spec: str, vehicle: Vehicle, allow_vehicle_mismatch: bool = 
     if p.suffix == ".zip":
         raise ConfigError("SB3 .zip models unpickle code; export a weights-only "
                           ".safetensors policy (controller_node.policy_export)", source=spec)
-    raise ConfigError(f"unknown controller '{spec}': use pid, tqc-hp, tqc-ea or a "
-                      ".safetensors / .yaml path")
+    raise ConfigError(f"unknown controller '{spec}': use pid, {', '.join(POLICY_NAMES)} "
+                      "or a .safetensors / .yaml path")

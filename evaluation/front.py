@@ -19,7 +19,7 @@ from auvstack import REPO_ROOT, RUNS_DIR
 from auvstack.cli import OneLineArgumentParser, run_main
 from auvstack.errors import ConfigError
 from auvstack.vehicle import load_vehicle
-from controller_node.controllers import PIDController, load_controller
+from controller_node.controllers import POLICY_NAMES, PIDController, load_controller
 from controller_node.pid import TUNED_GAINS, load_gains
 from evaluation.rollout import evaluate, paper_grid, rollout
 from power_monitor.model import PowerModel
@@ -45,8 +45,9 @@ def main(argv=None) -> int:
     p = OneLineArgumentParser(prog="evaluation.front", description=__doc__.split("\n\n")[0])
     p.add_argument("--scales", default=",".join(str(s) for s in DEFAULT_SCALES),
                    help="ν_max scales, comma-separated (default 0.4 to 1.2 by 0.1)")
-    p.add_argument("--policies", default="tqc-hp,tqc-ea",
-                   help="policies to place on the front: shipped names or policy files")
+    p.add_argument("--policies", default=",".join(POLICY_NAMES),
+                   help="policies to place on the front: shipped names or policy files "
+                        "(default: every shipped policy)")
     p.add_argument("--out", default=str(RUNS_DIR / "eval"), help="output folder")
     args = p.parse_args(argv)
 

@@ -1,6 +1,6 @@
 """``make run-mission``: launch the simulated stack and fly a mission file with it.
 
-    python -m mission_runner.fly MISSION.yaml [--controller pid|tqc-hp|tqc-ea|PATH]
+    python -m mission_runner.fly MISSION.yaml [--controller pid|tqc-hp|tqc-ea|...|PATH]
                                  [--lockstep] [--lcm-url URL] [--prefix MOLA]
 
 Starts ``launch/mission.yaml`` (sim_node, power_monitor, controller_node, the mission

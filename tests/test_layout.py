@@ -52,7 +52,8 @@ CLIS = ["sim_node.__main__", "controller_node.__main__", "power_monitor.__main__
         "learning.train", "learning.tune", "learning.sweep", "learning.curve",
         "evaluation.__main__", "evaluation.goals", "evaluation.lcm_eval", "evaluation.front",
         "evaluation.ship_results", "evaluation.fig2", "evaluation.analysis.reward_terms",
-        "evaluation.analysis.thrust_envelope", "learning.pid_demonstrator"]
+        "evaluation.analysis.thrust_envelope", "evaluation.analysis.fig3_start",
+        "learning.pid_demonstrator"]
 
 
 def _parsers_of(module_name: str, monkeypatch) -> list:
