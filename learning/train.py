@@ -632,14 +632,13 @@ def ship(run_dir: Path, models_dir: Path | None = None, name: str | None = None,
         folder = shipped_policy_path(meta["name"], vehicle).parent.name
     dest = (models_dir or MODELS_DIR) / folder
     dest.mkdir(parents=True, exist_ok=True)
+    if renamed or snapshot is not None:  # the file's own record says what meta.json says
+        policy_export.restamp(policy_src, dest / "policy.safetensors", meta)
+    else:
+        shutil.copy2(policy_src, dest / "policy.safetensors")
     if progress is None:
         shutil.copy2(run_dir / "progress.csv", dest / "progress.csv")
-        if renamed:  # the file's own record says what meta.json says
-            policy_export.restamp(policy_src, dest / "policy.safetensors", meta)
-        else:
-            shutil.copy2(policy_src, dest / "policy.safetensors")
     else:
-        policy_export.restamp(policy_src, dest / "policy.safetensors", meta)
         (dest / "progress.csv").write_text(progress)
     (dest / "meta.json").write_text(json.dumps(meta, indent=2, sort_keys=True))
     import yaml
@@ -680,15 +679,16 @@ def main(argv: list[str] | None = None) -> int:
         out = Path(args.out) if args.out else RUNS_DIR / cfg["name"]
         if args.ship + args.ship_checkpoint + (args.ship_snapshot is not None) > 1:
             raise ConfigError("--ship, --ship-checkpoint and --ship-snapshot: choose one")
+        ship_name = args.ship_as or cfg["name"]  # a sweep's trial ships as its recipe's policy
         if args.ship:
-            print(f"shipped to {ship(out, name=args.ship_as or cfg['name'])}")
+            print(f"shipped to {ship(out, name=ship_name)}")
             return 0
         if args.ship_checkpoint:
             export_checkpoint(cfg, out)
-            print(f"shipped checkpoint to {ship(out, name=args.ship_as or cfg['name'])}")
+            print(f"shipped checkpoint to {ship(out, name=ship_name)}")
             return 0
         if args.ship_snapshot is not None:
-            dest = ship(out, name=args.ship_as or cfg["name"], snapshot=args.ship_snapshot, cfg=cfg)
+            dest = ship(out, name=ship_name, snapshot=args.ship_snapshot, cfg=cfg)
             print(f"shipped the snapshot at {args.ship_snapshot} env steps to {dest}")
             return 0
         train(cfg, out, args.resume)

@@ -25,13 +25,18 @@ from evaluation.rollout import Latency, evaluate, rollout
 from power_monitor.model import PowerModel
 
 
-def fig3_run(name: str, latency_s: float) -> tuple[float, float]:
-    """(t_s in s, energy in J) of controller ``name`` from the Fig. 3 start."""
+def fig3_runs(name: str, latencies_s: list[float]) -> list[float]:
+    """t_s (s) and energy (J) of controller ``name`` from the Fig. 3 start, for each latency
+    in turn: [t_s, energy, t_s, energy, ...]."""
     vehicle = load_vehicle("mola")
-    traj = rollout(load_controller(name, vehicle), np.array([FIG3_START]), vehicle,
-                   latency=Latency(latency_s) if latency_s else None)
-    m = evaluate(traj, PowerModel())
-    return float(m.settling_time_s[0]), float(m.energy_j[0])
+    controller, power = load_controller(name, vehicle), PowerModel(vehicle.supply_voltage)
+    out = []
+    for latency_s in latencies_s:
+        traj = rollout(controller, np.array([FIG3_START]), vehicle,
+                       latency=Latency(latency_s) if latency_s else None)
+        m = evaluate(traj, power)
+        out += [float(m.settling_time_s[0]), float(m.energy_j[0])]
+    return out
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -46,7 +51,7 @@ def main(argv: list[str] | None = None) -> int:
         if not 0 <= args.latency_ms <= 1000 * CONTROL_PERIOD_S:
             raise ConfigError(f"--latency-ms {args.latency_ms:g}: must lie in "
                               f"0-{1000 * CONTROL_PERIOD_S:g} ms (one control step)")
-        rows = [(name, *fig3_run(name, 0.0), *fig3_run(name, args.latency_ms / 1000))
+        rows = [(name, *fig3_runs(name, [0.0, args.latency_ms / 1000]))
                 for name in args.controllers]
         print(f"| controller | t_s, no latency (s) | energy, no latency (J) | "
               f"t_s, {args.latency_ms:g} ms (s) | energy, {args.latency_ms:g} ms (J) |")
