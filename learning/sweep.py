@@ -27,8 +27,11 @@ again skips those, so a killed sweep resumes where it stopped. The table
 ``runs/sweeps/NAME/table.md`` (and ``table.csv``) gives per trial group and protocol the
 mean, the standard deviation and a 95 % bootstrap interval over seeds of every Table II
 metric; ``--finished-only`` writes it from the trials finished so far, training nothing,
-and ``--ship`` copies it into ``results/sweeps/NAME.md`` (and ``.csv``). A bad key or
-value exits 2 with one line.
+and ``--ship`` copies it into ``results/sweeps/NAME.md`` (and ``.csv``).
+``--adopt TRIAL=POLICY`` (repeatable) makes a policy trained outside the sweep one of its
+trials: a shipped name (``tqc-hp``) or a run folder, trained by that trial's recipe and
+seed (its ``config.yaml`` and ``meta.json`` say so, or it is refused); it is evaluated on
+the sweep's protocols, not trained again. A bad key or value exits 2 with one line.
 """
 
 from __future__ import annotations
@@ -194,6 +197,82 @@ def evaluate_policy(policy_path: Path, protocol: str, vehicle_name: str = "mola"
     out = {k: s[k][0] for k in METRICS if k in s}
     out["settled_fraction"] = s["settled"] / s["episodes"]
     return out
+
+
+# --- a run trained elsewhere, adopted as a trial ---------------------------------------
+
+RUN_ONLY_KEYS = ("name", "torch_threads")  # config keys that name or place a run, not its recipe
+
+
+def _flatten(tree: dict, prefix: str = "") -> dict:
+    flat = {}
+    for key, value in tree.items():
+        if isinstance(value, dict):
+            flat.update(_flatten(value, f"{prefix}{key}."))
+        else:
+            flat[f"{prefix}{key}"] = value
+    return flat
+
+
+def adopted_run(trial: Trial, policy: str) -> Path:
+    """The run folder of ``policy`` (a shipped name or a folder), checked to be ``trial``'s
+    recipe and seed: a ConfigError names the first key that differs."""
+    from controller_node.controllers import POLICY_NAMES, shipped_policy_path
+    from learning.train import load_config
+
+    run = (shipped_policy_path(policy).parent if policy in POLICY_NAMES else Path(policy))
+    if run.is_file():
+        run = run.parent
+    source = f"--adopt {trial.name}={policy}"
+    for needed in ("policy.safetensors", "config.yaml", "meta.json"):
+        if not (run / needed).is_file():
+            raise ConfigError(f"{source}: no {needed} in {run} (give a shipped policy name "
+                              "or a training run's folder)")
+    meta = json.loads((run / "meta.json").read_text())
+    if meta.get("seed") != trial.seed:
+        raise ConfigError(f"{source}: {run} was trained with seed {meta.get('seed')}, "
+                          f"the trial's seed is {trial.seed}")
+    trained = _flatten(load_yaml(run / "config.yaml"))
+    recipe = _flatten(load_config(str(trial.base), list(trial.overrides)))
+    for key in sorted(set(trained) | set(recipe)):
+        if key.split(".")[0] in RUN_ONLY_KEYS:
+            continue
+        if trained.get(key, "(unset)") != recipe.get(key, "(unset)"):
+            raise ConfigError(f"{source}: {run} was not trained by the trial's recipe: "
+                              f"{key} is {trained.get(key, '(unset)')!r}, the trial's "
+                              f"{recipe.get(key, '(unset)')!r}")
+    return run
+
+
+def adopt_trial(sweep: Sweep, trial_name: str, policy: str, out: Path, say=print) -> dict:
+    """Evaluate a run trained outside the sweep as its trial ``trial_name``: its files are
+    copied into the trial's folder and ``result.json`` written as a trained trial's, with
+    ``adopted`` naming where it came from. A trial that already finished is left as is."""
+    trial = next((t for t in sweep.trials if t.name == trial_name), None)
+    if trial is None:
+        raise ConfigError(f"--adopt {trial_name}={policy}: sweep {sweep.name} has no trial "
+                          f"{trial_name} (its trials: {', '.join(t.name for t in sweep.trials)})")
+    run = adopted_run(trial, policy)
+    folder = out / trial.name
+    if (folder / "result.json").is_file():
+        say(f"[sweep {sweep.name}] {trial.name}: done before, not adopted again")
+        return json.loads((folder / "result.json").read_text())
+    folder.mkdir(parents=True, exist_ok=True)
+    for path in run.iterdir():
+        if path.is_file():
+            shutil.copyfile(path, folder / path.name)
+    meta = json.loads((run / "meta.json").read_text())
+    vehicle = load_yaml(run / "config.yaml")["env"].get("vehicle", "mola")
+    t0 = time.perf_counter()
+    result = {"trial": trial.name, "seed": trial.seed, "overrides": list(trial.overrides),
+              "adopted": str(run), "train_wall_s": meta.get("wall_time_s"), "protocols": {}}
+    for protocol in sweep.protocols:
+        result["protocols"][protocol] = evaluate_policy(folder / "policy.safetensors",
+                                                        protocol, vehicle)
+    result["wall_s"] = round(time.perf_counter() - t0, 1)
+    (folder / "result.json").write_text(json.dumps(result, indent=2))
+    say(f"[sweep {sweep.name}] {trial.name}: adopted {run}: " + trial_line(result))
+    return result
 
 
 # --- aggregation ----------------------------------------------------------------------
@@ -368,6 +447,9 @@ def main(argv=None) -> int:
                    help="train nothing: the table of the trials finished so far")
     p.add_argument("--ship", action="store_true",
                    help="also copy the table into results/sweeps/NAME.md and .csv")
+    p.add_argument("--adopt", action="append", default=[], metavar="TRIAL=POLICY",
+                   help="evaluate POLICY (a shipped name or a run folder, trained by the "
+                        "trial's recipe and seed) as TRIAL instead of training it")
     args = p.parse_args(argv)
 
     def body():
@@ -376,6 +458,12 @@ def main(argv=None) -> int:
         sweep = load_sweep(args.sweep)
         out = Path(args.out) / sweep.name
         say = lambda line: print(line, flush=True)  # noqa: E731
+        for spec in args.adopt:
+            trial_name, sep, policy = spec.partition("=")
+            if not sep or not trial_name or not policy:
+                raise ConfigError(f"--adopt {spec}: expected TRIAL=POLICY, e.g. "
+                                  f"{sweep.trials[0].name}=tqc-hp")
+            adopt_trial(sweep, trial_name, policy, out, say)
         if args.finished_only:
             results = finished_results(sweep, out)
             say(f"[sweep {sweep.name}] {len(results)}/{len(sweep.trials)} trials finished")

@@ -172,3 +172,41 @@ def test_finished_only_tables_the_finished_trials_and_ship_copies_the_table(tmp_
     shipped = (tmp_path / "shipped" / "part.md").read_text()
     assert "| base | 2 | 0.300 ± 0.000" in shipped and "2 of 3 trials finished" in shipped
     assert (tmp_path / "shipped" / "part.csv").read_text().startswith("group,protocol")
+
+
+@pytest.mark.parametrize("text,spec,needle", [
+    ("seeds: [2]\n", "base-seed2=tqc-hp", "seed 1, the trial's seed is 2"),
+    ("seeds: [1]\nset: {gamma: 0.98}\n", "base-seed1=tqc-hp", "gamma is 0.99, the trial's 0.98"),
+    ("seeds: [1]\n", "base-seed1=tqc-ea", "tqc_ea was not trained by the trial's recipe"),
+    ("seeds: [1]\n", "base-seed3=tqc-hp", "no trial base-seed3"),
+    ("seeds: [1]\n", "base-seed1=runs/no-such-run", "no policy.safetensors in runs/no-such-run"),
+    ("seeds: [1]\n", "base-seed1", "expected TRIAL=POLICY"),
+])
+def test_adopt_refuses_a_run_of_another_seed_or_recipe_with_one_line(tmp_path, text, spec,
+                                                                     needle):
+    path = write(tmp_path, "base: learning/config/train_tqc_hp.yaml\n" + text)
+    out = tmp_path / "out"
+    r = run_cli("-m", "learning.sweep", str(path), "--out", str(out), "--adopt", spec,
+                "--finished-only")
+    lines = r.stderr.strip().splitlines()
+    assert r.returncode == 2 and len(lines) == 1, r.stderr
+    assert needle in lines[0] and "--adopt" in lines[0]
+    assert not list(out.glob("*/*/result.json"))
+
+
+def test_an_adopted_shipped_policy_is_evaluated_as_its_trial_and_not_trained(tmp_path):
+    path = write(tmp_path, "name: adopt\nbase: learning/config/train_tqc_hp.yaml\n"
+                           "seeds: [1]\nprotocols: [grid]\n")
+    out = tmp_path / "out"
+    r = run_cli("-m", "learning.sweep", str(path), "--out", str(out), "--adopt",
+                "base-seed1=tqc-hp", timeout=300)
+    assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
+    assert "base-seed1: adopted" in r.stdout and "done before, skipped" in r.stdout
+    result = json.loads((out / "adopt" / "base-seed1" / "result.json").read_text())
+    assert result["adopted"].endswith("tqc_hp") and result["seed"] == 1
+    assert not (out / "adopt" / "base-seed1" / "checkpoint.json").exists()  # nothing trained
+    table_ii = json.loads((ROOT / "results" / "summary.json").read_text())["TQC-HP"]
+    grid = result["protocols"]["grid"]
+    for metric in ("rmse_z", "rmse_theta", "settling_time_s", "mean_power_w"):
+        assert grid[metric] == pytest.approx(table_ii[metric][0], rel=1e-9)
+    assert grid["settled_fraction"] == 1.0
