@@ -9,21 +9,21 @@ import lcm
 import numpy as np
 from _util import private_url, start, stop
 
+from auvstack import dynamics
 from auvstack.lcmio import subscribe
 from auvstack.vehicle import load_vehicle
-from sim_node import core
 
 
 def core_rate(n: int, seconds: float = 2.0) -> float:
     v = load_vehicle("mola")
-    params = core.make_params(v, n)
-    s = core.initial_state(np.tile([0, 0, 4.0], (n, 1)), np.tile([0, 0, 0, 1.0], (n, 1)))
+    params = dynamics.make_params(v, n)
+    s = dynamics.initial_state(np.tile([0, 0, 4.0], (n, 1)), np.tile([0, 0, 0, 1.0], (n, 1)))
     rng = np.random.default_rng(0)
     pwm = rng.uniform(1300, 1700, (n, 8))
-    s = core.step(s, pwm, params)  # compile / warm up
+    s = dynamics.step(s, pwm, params)  # compile / warm up
     k, t0 = 0, time.perf_counter()
     while time.perf_counter() - t0 < seconds:
-        s = core.step(s, pwm, params)
+        s = dynamics.step(s, pwm, params)
         k += 1
     return k * n / (time.perf_counter() - t0)
 

@@ -41,6 +41,9 @@ def main(argv=None) -> int:
                    help="refuse a GOAL deeper than this, m (default 100)")
     p.add_argument("--allow-vehicle-mismatch", action="store_true",
                    help="fly a policy trained for another vehicle (a warning, not a refusal)")
+    p.add_argument("--compensate-delay", type=float, default=0.0, metavar="SECONDS",
+                   help="the sensors-to-thrusters latency, at most 0.05: the controller acts "
+                        "on the state predicted this far ahead (default 0: off)")
     add_auth_argument(p)
     args = p.parse_args(argv)
 
@@ -59,8 +62,18 @@ def main(argv=None) -> int:
         except ValueError as err:
             raise ConfigError(str(err)) from None
         fix = parse_numbers(args.initial_fix, 3, "--initial-fix", "x,y,z")
+        delay = 0.0
+        if args.compensate_delay != 0:  # the model (numba) loads only when it is needed
+            from controller_node.delay_compensation import DelayCompensated, check_delay
+
+            try:
+                delay = check_delay(args.compensate_delay, "--compensate-delay")
+            except ValueError as err:
+                raise ConfigError(str(err)) from None
         vehicle = load_vehicle(args.vehicle)
         controller = load_controller(args.controller, vehicle, args.allow_vehicle_mismatch)
+        if delay > 0:
+            controller = DelayCompensated(controller, vehicle, delay)
         key = auth.key_from_args(args.auth_key)
         lc = lcmio.open_lcm(args.lcm_url, PROG)
         node = ControllerNode(controller, vehicle, lc, args.prefix, args.clock, args.nav,
@@ -73,8 +86,9 @@ def main(argv=None) -> int:
         signal.signal(signal.SIGINT, stop)
         policy = getattr(controller, "policy", None)  # which file flies, for a policy
         source = f" ({Path(policy.source).parent.name})" if policy is not None else ""
+        compensation = f", compensating {1e3 * delay:g} ms of delay" if delay else ""
         sys.stderr.write(f"{PROG}: {args.controller}{source} on {vehicle.name}, clock "
-                         f"{args.clock}, nav {args.nav}, prefix {args.prefix}\n")
+                         f"{args.clock}, nav {args.nav}{compensation}, prefix {args.prefix}\n")
         node.run()
         return 0
 

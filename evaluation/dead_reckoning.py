@@ -11,12 +11,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from auvstack import CONTROL_PERIOD_S, EPISODE_STEPS
+from auvstack import CONTROL_PERIOD_S, EPISODE_STEPS, dynamics
 from auvstack.rotations import euler_to_quat
 from auvstack.vehicle import Vehicle, due
 from controller_node.navigation import DeadReckoning
 from evaluation.rollout import Trajectories, rollout_poses
-from sim_node import core, sensors
+from sim_node import sensors
 
 
 class SensorNavigation:
@@ -32,12 +32,12 @@ class SensorNavigation:
         self.filter = DeadReckoning(vehicle.sensors.dvl["position"], vehicle.g, start_position)
         self.filter.fix(start_position, np.zeros((n, 6)), start_quaternion)  # SIM_RESET's fix
 
-    def __call__(self, k: int, state: core.SimState, applied_pwm: np.ndarray,
-                 params: core.Params):
+    def __call__(self, k: int, state: dynamics.SimState, applied_pwm: np.ndarray,
+                 params: dynamics.Params):
         v, nav, rng, cfg = self.vehicle, self.filter, self.rng, self.vehicle.sensors
         fresh = np.zeros(len(applied_pwm), dtype=bool)
         if due(k, cfg.imu["rate_hz"]):
-            nu_dot = core.derivative(state, applied_pwm, params)[:, 7:13]
+            nu_dot = dynamics.derivative(state, applied_pwm, params)[:, 7:13]
             imu = sensors.imu(state.quaternion, state.nu, nu_dot, v, rng, self.noise)
             nav.on_imu(imu.orientation, imu.ang_rate, imu.specific_force)
         if due(k, cfg.dvl["rate_hz"]):

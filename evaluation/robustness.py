@@ -9,7 +9,8 @@ PID gains and policies unchanged; every case flies all 729 starts on the batched
 - a randomised model: mass, buoyancy, damping and each thruster's strength drawn per
   episode uniformly within ±15 % (seed ``RANDOMISED_SEED``);
 - actuation latency: each command reaches the thrusters 20-30 ms, or 40-50 ms, into its
-  step (a uniform jitter of 10 ms, ``rollout.Latency``).
+  step (a uniform jitter of 10 ms, ``rollout.Latency``); and the same with the controller
+  compensating the delay's mean, 25 or 45 ms (``controller_node.delay_compensation``).
 
 Per case and controller: episodes settled, Table II means, and the final hold's mean
 distance and attitude error (the last sample of each settled episode's 40 s).
@@ -21,11 +22,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from auvstack import dynamics
 from auvstack.vehicle import Vehicle
 from controller_node.controllers import load_controller
+from controller_node.delay_compensation import DelayCompensated
 from evaluation.rollout import Latency, evaluate, rollout, vehicle_grid
 from power_monitor.model import PowerModel
-from sim_node import core
 
 RANDOMISED_SEED = 15
 RANDOMISED_SPREAD = 0.15
@@ -37,22 +39,23 @@ CURRENTS = {"N": (-1.0, 0.0), "E": (0.0, -1.0), "S": (1.0, 0.0), "W": (0.0, 1.0)
 class Case:
     label: str
     vehicle: Vehicle
-    params: object = None  # callable (vehicle, n) -> core.Params, or None
+    params: object = None  # callable (vehicle, n) -> dynamics.Params, or None
     latency: Latency | None = None
     dead_reckoning: bool = False
     group: str = field(default="")
+    compensated_delay_s: float = 0.0  # the controller predicts the state this far ahead
 
 
 def randomised_params(vehicle: Vehicle, n: int, seed: int = RANDOMISED_SEED,
-                      spread: float = RANDOMISED_SPREAD) -> core.Params:
+                      spread: float = RANDOMISED_SPREAD) -> dynamics.Params:
     rng = np.random.default_rng(seed)
 
     def draw(*shape):
         return rng.uniform(1 - spread, 1 + spread, shape)
 
-    return core.make_params(vehicle, n, mass_scale=draw(n), buoyancy_scale=draw(n),
-                            damping_scale=draw(n),
-                            thrust_scale=draw(n, vehicle.num_thrusters))
+    return dynamics.make_params(vehicle, n, mass_scale=draw(n), buoyancy_scale=draw(n),
+                                damping_scale=draw(n),
+                                thrust_scale=draw(n, vehicle.num_thrusters))
 
 
 def cases(vehicle: Vehicle) -> list[Case]:
@@ -63,12 +66,12 @@ def cases(vehicle: Vehicle) -> list[Case]:
         scale = np.ones(vehicle.num_thrusters)
         scale[i] = 0.0
         out.append(Case(f"thruster {i + 1} failed", vehicle,
-                        lambda v, n, s=scale: core.make_params(v, n, thrust_scale=s),
+                        lambda v, n, s=scale: dynamics.make_params(v, n, thrust_scale=s),
                         group="failed thruster"))
     for name, (north, east) in CURRENTS.items():
         current = (CURRENT_M_S * north, CURRENT_M_S * east, 0.0)
         out.append(Case(f"{CURRENT_M_S} m/s current from {name}", vehicle,
-                        lambda v, n, c=current: core.make_params(v, n, current_ned=c),
+                        lambda v, n, c=current: dynamics.make_params(v, n, current_ned=c),
                         group="current"))
     out.append(Case("sensor noise + dead reckoning", vehicle, dead_reckoning=True,
                     group="dead reckoning"))
@@ -78,6 +81,11 @@ def cases(vehicle: Vehicle) -> list[Case]:
                     group="latency 25 ms"))
     out.append(Case("latency 40-50 ms", vehicle, latency=Latency(0.040, 0.010),
                     group="latency 50 ms"))
+    for low_ms, group in ((20, "latency 25 ms"), (40, "latency 50 ms")):
+        delay = Latency(low_ms / 1e3, 0.010)
+        out.append(Case(f"latency {low_ms}-{low_ms + 10} ms, compensated", vehicle,
+                        latency=delay, compensated_delay_s=delay.delay_s + delay.jitter_s / 2,
+                        group=f"{group}, compensated"))
     return out
 
 
@@ -85,6 +93,8 @@ def fly(case: Case, name: str, power: PowerModel, nominal: Vehicle) -> dict:
     """The controller as built for the ``nominal`` vehicle, flying the case's plant."""
     grid = vehicle_grid(nominal)
     controller = load_controller(name, nominal)
+    if case.compensated_delay_s:
+        controller = DelayCompensated(controller, nominal, case.compensated_delay_s)
     if case.dead_reckoning:
         from evaluation.dead_reckoning import rollout_dead_reckoning
 

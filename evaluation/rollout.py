@@ -11,13 +11,19 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from auvstack import CONTROL_PERIOD_S, DEFAULT_GOAL_POSITION, EPISODE_STEPS, FIG3_START, metrics
+from auvstack import (
+    CONTROL_PERIOD_S,
+    DEFAULT_GOAL_POSITION,
+    EPISODE_STEPS,
+    FIG3_START,
+    dynamics,
+    metrics,
+)
 from auvstack.rotations import euler_to_quat
 from auvstack.t200 import PWM_MAX, PWM_MIN, PWM_STOP
 from auvstack.vehicle import Vehicle, load_vehicle
 from controller_node import task
 from power_monitor.model import PowerModel
-from sim_node import core
 
 
 def paper_grid() -> np.ndarray:
@@ -92,7 +98,7 @@ class Trajectories:
 
 
 def rollout(controller, starts: np.ndarray, vehicle: Vehicle | None = None,
-            params: core.Params | None = None, steps: int = EPISODE_STEPS,
+            params: dynamics.Params | None = None, steps: int = EPISODE_STEPS,
             goal=DEFAULT_GOAL_POSITION, goal_quaternion=task.GOAL_QUATERNION,
             latency: Latency | None = None) -> Trajectories:
     """Fly every start (rows x, y, z, roll, pitch, yaw) for ``steps`` control steps."""
@@ -118,20 +124,20 @@ class Latency:
                              f"0-{CONTROL_PERIOD_S} s")
 
     def generator(self):
-        rng = core.delay_generator(self.seed)
+        rng = dynamics.delay_generator(self.seed)
         while True:
             jitter = rng.uniform(0.0, self.jitter_s) if self.jitter_s else 0.0
             yield min(CONTROL_PERIOD_S, self.delay_s + jitter)
 
 
 def rollout_poses(controller, position: np.ndarray, quaternion: np.ndarray,
-                  vehicle: Vehicle | None = None, params: core.Params | None = None,
+                  vehicle: Vehicle | None = None, params: dynamics.Params | None = None,
                   steps: int = EPISODE_STEPS, goal=DEFAULT_GOAL_POSITION,
                   goal_quaternion=task.GOAL_QUATERNION,
                   latency: Latency | None = None, navigation=None) -> Trajectories:
     """Fly N vehicles from rest at ``position`` (N, 3), ``quaternion`` (N, 4) to ``goal``
     (3,) or (N, 3) with ``goal_quaternion`` (4,) or (N, 4), for ``steps`` control steps;
-    with ``latency``, each command reaches the thrusters late (``core.step``).
+    with ``latency``, each command reaches the thrusters late (``dynamics.step``).
 
     The controller sees the true state, or with ``navigation`` its estimate:
     ``navigation(k, state, applied_pwm, params) -> (position, quaternion, nu)`` is called
@@ -139,8 +145,8 @@ def rollout_poses(controller, position: np.ndarray, quaternion: np.ndarray,
     estimated positions are kept in ``Trajectories.nav_position``."""
     vehicle = vehicle or load_vehicle("mola")
     n = len(position)
-    params = params or core.make_params(vehicle, n)
-    state = core.initial_state(position, quaternion, num_thrusters=vehicle.num_thrusters)
+    params = params or dynamics.make_params(vehicle, n)
+    state = dynamics.initial_state(position, quaternion, num_thrusters=vehicle.num_thrusters)
     controller.reset(n)
     goal = np.asarray(goal, dtype=float)
     pos = np.empty((steps + 1, n, 3))
@@ -160,9 +166,9 @@ def rollout_poses(controller, position: np.ndarray, quaternion: np.ndarray,
         pwm = np.clip(np.round(pwm), PWM_MIN, PWM_MAX)  # integer µs, as on the wire
         pwm_log[k] = pwm
         if delays is None:
-            state = core.step(state, pwm, params)
+            state = dynamics.step(state, pwm, params)
         else:
-            state = core.step(state, pwm, params, pwm_before=applied, delay_s=next(delays))
+            state = dynamics.step(state, pwm, params, pwm_before=applied, delay_s=next(delays))
         applied = pwm
         pos[k + 1], quat[k + 1] = state.position, state.quaternion
     e_p, e_th = task.pose_error(pos, quat, goal, goal_quaternion)

@@ -3,6 +3,7 @@ record: true               # always record every channel (the recorder, into run
 arguments:
   controller: pid          # pid, tqc-hp, tqc-ea, or a policy / gains path
   vehicle: mola
+  compensate_delay: 0    # s: the sensors-to-thrusters latency the controller predicts over (0: off)
   initial_fix: "0,0,0"     # x,y,z (m, NED) where dead reckoning starts
 processes:
   - name: power
@@ -10,5 +11,5 @@ processes:
     start_delay: 0.3
   - name: controller
     # dead reckoning from DVL + IMU + depth: the only navigation a vehicle has
-    command: ["{python}", "-m", "controller_node", "--controller", "{controller}", "--vehicle", "{vehicle}", "--clock", "wall", "--nav", "dead-reckoning", "--initial-fix", "{initial_fix}"]
+    command: ["{python}", "-m", "controller_node", "--controller", "{controller}", "--vehicle", "{vehicle}", "--compensate-delay", "{compensate_delay}", "--clock", "wall", "--nav", "dead-reckoning", "--initial-fix", "{initial_fix}"]
     respawn: true

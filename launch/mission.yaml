@@ -5,6 +5,7 @@ arguments:
   clock: wall            # sim: lockstep, faster than real time
   noise: "on"
   vehicle: mola
+  compensate_delay: 0    # s: the sensors-to-thrusters latency the controller predicts over (0: off)
 processes:
   - name: sim
     command: ["{python}", "-m", "sim_node", "--vehicle", "{vehicle}", "--noise", "{noise}", "--clock", "{clock}"]
@@ -13,7 +14,7 @@ processes:
     command: ["{python}", "-m", "power_monitor", "--voltage", "16"]
     start_delay: 0.3
   - name: controller
-    command: ["{python}", "-m", "controller_node", "--controller", "{controller}", "--vehicle", "{vehicle}", "--clock", "{clock}", "--nav", "ground-truth"]
+    command: ["{python}", "-m", "controller_node", "--controller", "{controller}", "--vehicle", "{vehicle}", "--compensate-delay", "{compensate_delay}", "--clock", "{clock}", "--nav", "ground-truth"]
     start_delay: 1.0
   - name: mission
     command: ["{python}", "-m", "mission_runner", "{mission}", "--clock", "{clock}", "--label", "{controller}"]

@@ -1,6 +1,6 @@
 """Gymnasium environment and batched SB3 VecEnv over the simulator's batched core.
 
-Both drive ``sim_node.core.step`` — the same dynamics that sim_node runs — and use
+Both drive ``sim_node.dynamics.step`` — the same dynamics that sim_node runs — and use
 :mod:`controller_node.task` for observation and reward. ``AUVVecEnv`` steps all N
 environments in one call of the compiled core (no Python loop over environments).
 
@@ -17,10 +17,9 @@ import gymnasium as gym
 import numpy as np
 from stable_baselines3.common.vec_env import VecEnv
 
-from auvstack import CONTROL_PERIOD_S, DEFAULT_GOAL_POSITION, EPISODE_STEPS
+from auvstack import CONTROL_PERIOD_S, DEFAULT_GOAL_POSITION, EPISODE_STEPS, dynamics
 from auvstack.vehicle import Vehicle, load_vehicle
 from controller_node import task
-from sim_node import core
 
 DEFAULT_RANDOMIZATION = {"mass": 0.1, "buoyancy": 0.01, "damping": 0.2, "thrust": 0.15,
                          "current": 0.0, "failed_thruster": 0.0}
@@ -43,7 +42,7 @@ class EnvConfig:
     randomization: dict = field(default_factory=lambda: dict(DEFAULT_RANDOMIZATION))
     goal: tuple = DEFAULT_GOAL_POSITION
     #: [low, high] s: each step's command reaches the thrusters U(low, high) into the step
-    #: (drawn per environment and step; ``core.step``'s actuation delay). [0, 0]: none.
+    #: (drawn per environment and step; ``dynamics.step``'s actuation delay). [0, 0]: none.
     actuation_delay_s: tuple = (0.0, 0.0)
     #: ``{delay_s: [low, high], jitter_s: j}``: each episode's delay U(low, high), each
     #: step's command reaching the thrusters that delay + U(0, j) into its step, as the
@@ -109,9 +108,9 @@ def _is_interval(value, upper: float) -> bool:
             and all(_is_number(v) for v in value) and 0.0 <= value[0] <= value[1] <= upper)
 
 
-def _randomize(params: core.Params, vehicle: Vehicle, idx: np.ndarray, rng, spread: dict):
+def _randomize(params: dynamics.Params, vehicle: Vehicle, idx: np.ndarray, rng, spread: dict):
     """Resample the model of envs ``idx`` in place (``EnvConfig.randomization``):
-    ``core.make_params`` builds their parameters (the one place for M and M⁻¹)."""
+    ``dynamics.make_params`` builds their parameters (the one place for M and M⁻¹)."""
     k = len(idx)
     spread = {**DEFAULT_RANDOMIZATION, **spread}
 
@@ -123,8 +122,8 @@ def _randomize(params: core.Params, vehicle: Vehicle, idx: np.ndarray, rng, spre
     if spread["failed_thruster"] > 0:  # drawn only when asked, as the current below
         failed = np.flatnonzero(rng.uniform(size=k) < spread["failed_thruster"])
         ts[failed, rng.integers(0, vehicle.num_thrusters, len(failed))] = 0.0
-    fresh = core.make_params(vehicle, k, mass_scale=ms, buoyancy_scale=bs, damping_scale=ds,
-                             thrust_scale=ts)
+    fresh = dynamics.make_params(vehicle, k, mass_scale=ms, buoyancy_scale=bs, damping_scale=ds,
+                                 thrust_scale=ts)
     for name in ("M_inv", "inertia_o", "mass", "weight", "buoyancy", "linear_damping",
                  "quadratic_damping", "thrust_scale"):
         getattr(params, name)[idx] = getattr(fresh, name)
@@ -143,12 +142,13 @@ class AUVBatch:
         self.n = n
         self.config = config
         self.vehicle = load_vehicle(config.vehicle)
-        self.params = core.make_params(self.vehicle, n)
+        self.params = dynamics.make_params(self.vehicle, n)
         self.weights = task.REWARDS[config.reward]
         self.sampler = task.START_DISTRIBUTIONS[config.start_distribution]
         self.rng = np.random.default_rng(seed)
         self.goal = np.asarray(config.goal, dtype=float)
-        self.state = core.initial_state(np.tile(self.goal, (n, 1)), np.tile([0, 0, 0, 1.0], (n, 1)))
+        self.state = dynamics.initial_state(np.tile(self.goal, (n, 1)),
+                                            np.tile([0, 0, 0, 1.0], (n, 1)))
         self.prev_action = np.zeros((n, task.ACT_DIM))
         self.integral = np.zeros((n, task.INTEGRAL_DIM)) if config.observation == "integral" \
             else None
@@ -164,7 +164,7 @@ class AUVBatch:
         x[idx] = 0.0
         x[idx, 0:3] = pos
         x[idx, 3:7] = q
-        self.state = core.SimState(x=x, t=self.state.t)
+        self.state = dynamics.SimState(x=x, t=self.state.t)
         self.prev_action[idx] = 0.0
         if self.integral is not None:
             self.integral[idx] = 0.0
@@ -199,11 +199,11 @@ class AUVBatch:
                                                  CONTROL_PERIOD_S)
         delay = self._delay()
         if delay is not None:
-            self.state = core.step(self.state, task.action_to_pwm(action), self.params,
-                                   pwm_before=task.action_to_pwm(self.prev_action),
-                                   delay_s=delay)
+            self.state = dynamics.step(self.state, task.action_to_pwm(action), self.params,
+                                       pwm_before=task.action_to_pwm(self.prev_action),
+                                       delay_s=delay)
         else:
-            self.state = core.step(self.state, task.action_to_pwm(action), self.params)
+            self.state = dynamics.step(self.state, task.action_to_pwm(action), self.params)
         e_p, e_theta = task.pose_error(self.state.position, self.state.quaternion, self.goal,
                                        task.GOAL_QUATERNION)
         r = task.reward(e_p, e_theta, action, self.prev_action, self.weights,

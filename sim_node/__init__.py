@@ -1,2 +1,3 @@
-"""The 6-DOF simulator: a pure batched core (``sim_node.core``, numba) and its LCM shell
-(``python -m sim_node``). Importing the package loads neither, so ``--help`` is cheap."""
+"""The 6-DOF simulator: the LCM shell (``python -m sim_node``) around the pure batched
+Fossen model ``auvstack.dynamics`` (numba). Importing the package loads neither, so
+``--help`` is cheap."""

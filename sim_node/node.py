@@ -24,8 +24,8 @@ import auvlcm
 import numpy as np
 
 from auvstack import CONTROL_PERIOD_S, auth, lcmio, messages
+from auvstack.dynamics import delay_generator
 from auvstack.t200 import PWM_STOP
-from sim_node.core import delay_generator
 from sim_node.simulator import Simulator
 
 PROG = "sim_node"

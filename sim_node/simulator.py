@@ -9,10 +9,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from auvstack import CONTROL_PERIOD_S
+from auvstack import CONTROL_PERIOD_S, dynamics
 from auvstack.t200 import PWM_MAX, PWM_MIN, PWM_STOP
 from auvstack.vehicle import Vehicle, due
-from sim_node import core, sensors
+from sim_node import sensors
 
 
 @dataclass
@@ -23,19 +23,19 @@ class Readings:
 
 
 class Simulator:
-    """Single-vehicle simulation on the shared batched core (``sim_node.core``)."""
+    """Single-vehicle simulation on the shared batched core (``auvstack.dynamics``)."""
 
     def __init__(self, vehicle: Vehicle, noise: bool = True, seed: int = 0,
-                 substeps: int = core.DEFAULT_SUBSTEPS, current_ned=(0.0, 0.0, 0.0)):
+                 substeps: int = dynamics.DEFAULT_SUBSTEPS, current_ned=(0.0, 0.0, 0.0)):
         self.vehicle = vehicle
         self.noise = noise
         self.substeps = substeps
-        self.params = core.make_params(vehicle, 1, current_ned=current_ned)
+        self.params = dynamics.make_params(vehicle, 1, current_ned=current_ned)
         self.rng = np.random.default_rng(seed)
         self.step_index = 0
         self.applied_pwm = np.full((1, vehicle.num_thrusters), float(PWM_STOP))
-        self.state = core.initial_state([[0.0, 0.0, 0.0]], [[0.0, 0.0, 0.0, 1.0]],
-                                        num_thrusters=vehicle.num_thrusters)
+        self.state = dynamics.initial_state([[0.0, 0.0, 0.0]], [[0.0, 0.0, 0.0, 1.0]],
+                                            num_thrusters=vehicle.num_thrusters)
 
     @property
     def time_us(self) -> int:
@@ -44,9 +44,10 @@ class Simulator:
 
     def reset(self, position, quaternion, nu=None, seed: int | None = None) -> None:
         """Restart at a pose and twist, rotors stopped, step 0 (SIM_RESET)."""
-        self.state = core.initial_state(np.asarray(position)[None], np.asarray(quaternion)[None],
-                                        None if nu is None else np.asarray(nu)[None],
-                                        self.vehicle.num_thrusters)
+        self.state = dynamics.initial_state(np.asarray(position)[None],
+                                            np.asarray(quaternion)[None],
+                                            None if nu is None else np.asarray(nu)[None],
+                                            self.vehicle.num_thrusters)
         self.step_index = 0
         self.applied_pwm[:] = PWM_STOP
         if seed is not None:
@@ -60,7 +61,7 @@ class Simulator:
         if due(k, cfg.dvl["rate_hz"]):
             dvl = sensors.dvl(s.position, s.quaternion, s.nu, v, self.rng, self.noise)
         if due(k, cfg.imu["rate_hz"]):
-            nu_dot = core.derivative(s, self.applied_pwm, self.params)[:, 7:13]
+            nu_dot = dynamics.derivative(s, self.applied_pwm, self.params)[:, 7:13]
             imu = sensors.imu(s.quaternion, s.nu, nu_dot, v, self.rng, self.noise)
         if due(k, cfg.depth["rate_hz"]):
             depth = sensors.depth(s.position, v, self.rng, self.noise)
@@ -68,13 +69,13 @@ class Simulator:
 
     def advance(self, pwm_us, delay_s: float | None = None) -> None:
         """Apply PWM (clamped by the core) over one 50 ms control step; with ``delay_s``
-        the previous PWM holds for that long first (an actuation delay, ``core.step``)."""
+        the previous PWM holds for that long first (an actuation delay, ``dynamics.step``)."""
         pwm = np.clip(np.asarray(pwm_us, dtype=float).reshape(1, -1), PWM_MIN, PWM_MAX)
         if delay_s is None:
-            self.state = core.step(self.state, pwm, self.params, substeps=self.substeps)
+            self.state = dynamics.step(self.state, pwm, self.params, substeps=self.substeps)
         else:
-            self.state = core.step(self.state, pwm, self.params, substeps=self.substeps,
-                                   pwm_before=self.applied_pwm, delay_s=delay_s)
+            self.state = dynamics.step(self.state, pwm, self.params, substeps=self.substeps,
+                                       pwm_before=self.applied_pwm, delay_s=delay_s)
         self.applied_pwm = pwm
         self.step_index += 1
 
@@ -84,7 +85,7 @@ class Simulator:
         if dt_s <= 0:
             return
         n = max(1, int(np.ceil(self.substeps * dt_s / CONTROL_PERIOD_S - 1e-9)))
-        self.state = core.step(self.state, self.applied_pwm, self.params, dt=dt_s, substeps=n)
+        self.state = dynamics.step(self.state, self.applied_pwm, self.params, dt=dt_s, substeps=n)
 
     def apply(self, pwm_us) -> None:
         """Wall clock: the PWM from now on (clamped as the ESC does)."""

@@ -172,3 +172,23 @@ def test_lockstep_with_an_actuation_delay_equals_the_in_process_protocol(procs, 
     np.testing.assert_array_equal(p, delayed.position[:, 0])
     plain = rollout(load_controller("tqc-hp", v), np.array([FIG3_START]), v, steps=400)
     assert np.abs(plain.position[:, 0] - p).max() > 1e-3  # the delay changed the flight
+
+
+def test_a_compensating_controller_over_lcm_flies_the_in_process_compensated_run(procs,
+                                                                               lcm_url):
+    """controller_node --compensate-delay under sim_node's --actuation-delay: bit for bit
+    the in-process rollout of the same DelayCompensated controller."""
+    from controller_node.controllers import load_controller
+    from controller_node.delay_compensation import DelayCompensated
+    from evaluation.rollout import Latency
+
+    start_lockstep_stack(procs, lcm_url, "tqc-hp-robust", noise="off",
+                         extra_sim=("--actuation-delay", "0.04", "--actuation-jitter", "0.01"),
+                         extra_ctrl=("--compensate-delay", "0.045"))
+    bus = Bus(lcm_url)
+    p, _ = positions(run_lockstep_episode(bus, FIG3_START, 300, seed=5))
+    v = load_vehicle("mola")
+    compensated = DelayCompensated(load_controller("tqc-hp-robust", v), v, 0.045)
+    expected = rollout(compensated, np.array([FIG3_START]), v, steps=300,
+                       latency=Latency(0.04, 0.01, seed=5))
+    np.testing.assert_array_equal(p, expected.position[:, 0])

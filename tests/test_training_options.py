@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 from conftest import run_cli
 
+from auvstack import dynamics
 from controller_node import task
 from learning.env import AUVBatch, EnvConfig
-from sim_node import core
 
 
 @pytest.mark.parametrize("override,needle", [
@@ -58,8 +58,8 @@ def test_latency_holds_a_delay_per_episode_and_jitters_it_per_step():
         assert np.all((delay >= held) & (delay <= held + 0.01))
         batch.rng.bit_generator.state = draws
         batch.step(action)
-        ref = core.step(start, task.action_to_pwm(action), batch.params,
-                        pwm_before=task.action_to_pwm(before), delay_s=delay)
+        ref = dynamics.step(start, task.action_to_pwm(action), batch.params,
+                            pwm_before=task.action_to_pwm(before), delay_s=delay)
         np.testing.assert_array_equal(batch.state.x, ref.x)
     np.testing.assert_array_equal(batch.episode_delay, held)  # steady within the episode
     batch.reset_indices(np.arange(32))
@@ -68,7 +68,7 @@ def test_latency_holds_a_delay_per_episode_and_jitters_it_per_step():
 
 
 def test_the_env_applies_each_action_late_by_its_delay():
-    """A delayed env step is core.step with the previous command held for the delay."""
+    """A delayed env step is dynamics.step with the previous command held for the delay."""
     delayed = AUVBatch(4, EnvConfig(actuation_delay_s=(0.02, 0.03)), seed=1)
     plain = AUVBatch(4, EnvConfig(), seed=1)
     for b in (delayed, plain):
@@ -86,8 +86,8 @@ def test_the_env_applies_each_action_late_by_its_delay():
     d = again.rng.uniform(0.02, 0.03, 4)  # the draws the step will make
     again.rng.bit_generator.state = draws
     again.step(action)
-    ref = core.step(start, task.action_to_pwm(action), again.params,
-                    pwm_before=task.action_to_pwm(np.zeros_like(action)), delay_s=d)
+    ref = dynamics.step(start, task.action_to_pwm(action), again.params,
+                        pwm_before=task.action_to_pwm(np.zeros_like(action)), delay_s=d)
     np.testing.assert_array_equal(again.state.x, ref.x)
     assert np.all((d >= 0.02) & (d <= 0.03))
 
@@ -148,7 +148,7 @@ def test_a_policy_controller_feeds_the_integral_exactly_as_the_env_does():
     assert policy.observation == "integral"
     env = AUVBatch(6, EnvConfig(observation="integral", start_distribution="paper"), seed=2)
     env.reset_indices(np.arange(6))
-    env.state = core.SimState(x=env.state.x.copy(), t=env.state.t)
+    env.state = dynamics.SimState(x=env.state.x.copy(), t=env.state.t)
     env.state.x[:3, 0:3] = env.goal + 0.3  # three start near the goal: the integral grows
     controller = PolicyController(policy)
     controller.reset(6)
