@@ -1,5 +1,9 @@
 """The 6-DOF Fossen model of an AUV with T200 thrusters: a pure, batched core.
 
+One model for the whole stack: sim_node's simulator, the training environment, the
+evaluation, and controller_node's delay compensation (its prediction of the state when a
+command lands) all step this module.
+
 State of N vehicles (one row each), :class:`SimState`::
 
     x[:, 0:3]    p    position in NED (m)

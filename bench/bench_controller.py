@@ -3,6 +3,11 @@
 The benchmark plays sim_node in lockstep: SIM_STATE then SIM_TICK; it times until the
 THRUSTER_PWM stamped with that tick comes back (LCM transport included), and reads the
 node's own in-process figure (loop_latency_us in CONTROLLER_STATUS).
+
+    python bench/bench_controller.py [CONTROLLER ...] [--compensate-delay S]
+
+``--compensate-delay`` runs each controller with the node's delay compensation on (its
+prediction over S seconds: two steps of the vehicle model per control step).
 """
 
 from __future__ import annotations
@@ -20,10 +25,10 @@ from auvstack.lcmio import subscribe
 from auvstack.rotations import euler_to_quat
 
 
-def run(controller: str, steps: int = 2000):
+def run(controller: str, steps: int = 2000, compensate_delay: float = 0.0):
     url = private_url()
     node = start("-m", "controller_node", "--controller", controller, "--clock", "sim",
-                 "--lcm-url", url)
+                 "--compensate-delay", str(compensate_delay), "--lcm-url", url)
     lc = lcm.LCM(url)
     replies, inner = {}, []
     subscribe(lc, "MOLA.THRUSTER_PWM", lambda c, d: replies.setdefault(
@@ -53,12 +58,20 @@ def run(controller: str, steps: int = 2000):
         stop(node)
     lat = np.array(lat[100:])
     inner_arr = np.array(inner[100:])
-    print(f"{controller:7s}: tick -> PWM over LCM p50 {np.percentile(lat, 50):6.0f} µs, "
+    label = controller + (f" + {1e3 * compensate_delay:g} ms compensated"
+                          if compensate_delay else "")
+    print(f"{label:7s}: tick -> PWM over LCM p50 {np.percentile(lat, 50):6.0f} µs, "
           f"p99 {np.percentile(lat, 99):6.0f} µs; in-node step p50 "
           f"{np.percentile(inner_arr, 50):5.0f} µs, p99 {np.percentile(inner_arr, 99):5.0f} µs "
           f"({len(lat)} steps)")
 
 
 if __name__ == "__main__":
-    for c in (sys.argv[1:] or ["pid"]):
-        run(c)
+    args = sys.argv[1:]
+    delay = 0.0
+    if "--compensate-delay" in args:
+        i = args.index("--compensate-delay")
+        delay = float(args[i + 1])
+        del args[i:i + 2]
+    for c in (args or ["pid"]):
+        run(c, compensate_delay=delay)

@@ -309,7 +309,9 @@ def aggregate(sweep: Sweep, results: dict[str, dict]) -> list[dict]:
             trials = [t for t in sweep.trials if t.group == group and t.name in results
                       and protocol in results[t.name]["protocols"]]
             for metric in protocol_metrics(protocol, results):
-                v = np.array([results[t.name]["protocols"][protocol][metric] for t in trials])
+                # a case added to the protocol after a trial finished is missing from it
+                v = np.array([results[t.name]["protocols"][protocol][metric] for t in trials
+                              if metric in results[t.name]["protocols"][protocol]])
                 if not len(v):
                     continue
                 lo, hi = bootstrap_interval(v)

@@ -210,3 +210,15 @@ def test_an_adopted_shipped_policy_is_evaluated_as_its_trial_and_not_trained(tmp
     for metric in ("rmse_z", "rmse_theta", "settling_time_s", "mean_power_w"):
         assert grid[metric] == pytest.approx(table_ii[metric][0], rel=1e-9)
     assert grid["settled_fraction"] == 1.0
+
+
+def test_a_case_group_newer_than_a_trial_is_tabled_over_the_trials_that_have_it(tmp_path):
+    sweep = load_sweep(write(tmp_path, "base: learning/config/train_tqc_hp.yaml\n"
+                                       "seeds: [1, 2]\nprotocols: [robustness]\n"))
+    older = {"payload: settled": 1.0}
+    newer = {"payload: settled": 0.8, "latency 50 ms, compensated: settled": 1.0}
+    results = {t.name: {"protocols": {"robustness": r}}
+               for t, r in zip(sweep.trials, [older, newer], strict=True)}
+    rows = {r["metric"]: r for r in aggregate(sweep, results)}
+    assert rows["payload: settled"]["seeds"] == 2
+    assert rows["latency 50 ms, compensated: settled"]["seeds"] == 1

@@ -9,7 +9,7 @@ flies the robustness protocol's latency cases (``evaluation.robustness``: 20-30 
 40-50 ms, uniform jitter), as it is and compensating the mean delay
 (``controller_node.delay_compensation``, ``controller_node --compensate-delay``), and
 the nominal case. Prints one row per controller: settling time and mean power, each
-latency case's change against the nominal, and the fewest episodes settled.
+latency case's change against the nominal, and the episodes settled in each case.
 """
 
 from __future__ import annotations
@@ -42,8 +42,8 @@ def row(label: str, runs: list[dict]) -> str:
     for r in runs[1:]:
         t, p = r["settling_time_s"][0], r["mean_power_w"][0]
         cells.append(f"{100 * (t / t0 - 1):+.1f} % / {100 * (p / p0 - 1):+.1f} %")
-    settled = min(r["settled"] for r in runs)
-    return f"| {label} | " + " | ".join(cells) + f" | {settled}/{runs[0]['episodes']} |"
+    settled = " / ".join(str(r["settled"]) for r in runs)
+    return f"| {label} | " + " | ".join(cells) + f" | {settled} of {runs[0]['episodes']} |"
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -56,7 +56,7 @@ def main(argv: list[str] | None = None) -> int:
 
     def body():
         print("| controller | " + COLUMNS[0] + ": t_s, power | " + " | ".join(
-            f"{c}: t_s / power" for c in COLUMNS[1:]) + " | fewest settled |")
+            f"{c}: t_s / power" for c in COLUMNS[1:]) + " | settled, case by case |")
         print("|---|" + "---|" * (len(COLUMNS) + 1))
         for name in args.controllers:
             path = Path(name)
