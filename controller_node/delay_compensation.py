@@ -24,8 +24,6 @@ from auvstack import CONTROL_PERIOD_S, dynamics
 from auvstack.t200 import PWM_MAX, PWM_MIN, PWM_STOP
 from auvstack.vehicle import Vehicle
 
-IDENTITY_QUATERNION = (0.0, 0.0, 0.0, 1.0)  # x, y, z, w
-
 
 def check_delay(delay_s: float, source: str = "delay") -> float:
     """``delay_s`` as a float in [0, one control period]; a ValueError names ``source``."""
