@@ -265,7 +265,8 @@ def adopt_trial(sweep: Sweep, trial_name: str, policy: str, out: Path, say=print
     vehicle = load_yaml(run / "config.yaml")["env"].get("vehicle", "mola")
     t0 = time.perf_counter()
     result = {"trial": trial.name, "seed": trial.seed, "overrides": list(trial.overrides),
-              "adopted": str(run), "train_wall_s": meta.get("wall_time_s"), "protocols": {}}
+              "adopted": _shown(str(run)), "train_wall_s": meta.get("wall_time_s"),
+              "protocols": {}}
     for protocol in sweep.protocols:
         result["protocols"][protocol] = evaluate_policy(folder / "policy.safetensors",
                                                         protocol, vehicle)
@@ -322,9 +323,18 @@ def aggregate(sweep: Sweep, results: dict[str, dict]) -> list[dict]:
     return rows
 
 
-def write_tables(sweep: Sweep, rows: list[dict], out: Path, finished: int | None = None) -> Path:
+def _shown(path: str) -> str:
+    """A path as the tables show it: from the checkout's root where it lies inside."""
+    try:
+        return str(Path(path).resolve().relative_to(REPO_ROOT))
+    except ValueError:
+        return path
+
+
+def write_tables(sweep: Sweep, rows: list[dict], out: Path, finished: int | None = None,
+                 adopted: dict[str, str] | None = None) -> Path:
     """``table.csv`` and ``table.md`` in ``out``; ``finished``: how many trials the rows
-    hold, where fewer than the sweep's."""
+    hold, where fewer than the sweep's; ``adopted``: trial name -> the run it adopted."""
     with (out / "table.csv").open("w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]) if rows else ["group"])
         w.writeheader()
@@ -337,6 +347,9 @@ def write_tables(sweep: Sweep, rows: list[dict], out: Path, finished: int | None
              f"`python -m learning.sweep {sweep.path}`: base {bases},"
              f" {trials}. Per trial group: mean ± std over seeds "
              f"[95 % bootstrap interval of the mean].", ""]
+    if adopted:
+        lines += ["Adopted, evaluated and not trained by the sweep (`--adopt`): " + ", ".join(
+            f"{name} = `{_shown(run)}`" for name, run in adopted.items()) + ".", ""]
     def cell(c):
         return f"{c['mean']:.3f} ± {c['std']:.3f} [{c['ci95_low']:.3f}, {c['ci95_high']:.3f}]"
 
@@ -473,7 +486,8 @@ def main(argv=None) -> int:
                 raise ConfigError(f"sweep {sweep.name}: no trial in {out} has finished")
         else:
             results = run_sweep(sweep, out, args.cpus_per_trial, say=say)
-        table = write_tables(sweep, aggregate(sweep, results), out, len(results))
+        adopted = {name: r["adopted"] for name, r in results.items() if "adopted" in r}
+        table = write_tables(sweep, aggregate(sweep, results), out, len(results), adopted)
         print(table.read_text())
         print(f"[sweep {sweep.name}] table: {table} and {table.with_suffix('.csv')}")
         if args.ship:

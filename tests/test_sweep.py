@@ -203,7 +203,9 @@ def test_an_adopted_shipped_policy_is_evaluated_as_its_trial_and_not_trained(tmp
     assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
     assert "base-seed1: adopted" in r.stdout and "done before, skipped" in r.stdout
     result = json.loads((out / "adopt" / "base-seed1" / "result.json").read_text())
-    assert result["adopted"].endswith("tqc_hp") and result["seed"] == 1
+    assert result["adopted"] == "controller_node/models/tqc_hp" and result["seed"] == 1
+    table = (out / "adopt" / "table.md").read_text()
+    assert "base-seed1 = `controller_node/models/tqc_hp`" in table
     assert not (out / "adopt" / "base-seed1" / "checkpoint.json").exists()  # nothing trained
     table_ii = json.loads((ROOT / "results" / "summary.json").read_text())["TQC-HP"]
     grid = result["protocols"]["grid"]
