@@ -214,6 +214,14 @@ def _flatten(tree: dict, prefix: str = "") -> dict:
     return flat
 
 
+def _shown(path: str) -> str:
+    """A path as the tables show it: from the checkout's root where it lies inside."""
+    try:
+        return str(Path(path).resolve().relative_to(REPO_ROOT))
+    except ValueError:
+        return path
+
+
 def adopted_run(trial: Trial, policy: str) -> Path:
     """The run folder of ``policy`` (a shipped name or a folder), checked to be ``trial``'s
     recipe and seed: a ConfigError names the first key that differs."""
@@ -321,14 +329,6 @@ def aggregate(sweep: Sweep, results: dict[str, dict]) -> list[dict]:
                              "std": float(v.std(ddof=1)) if len(v) > 1 else 0.0,
                              "ci95_low": lo, "ci95_high": hi})
     return rows
-
-
-def _shown(path: str) -> str:
-    """A path as the tables show it: from the checkout's root where it lies inside."""
-    try:
-        return str(Path(path).resolve().relative_to(REPO_ROOT))
-    except ValueError:
-        return path
 
 
 def write_tables(sweep: Sweep, rows: list[dict], out: Path, finished: int | None = None,
