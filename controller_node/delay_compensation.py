@@ -62,13 +62,10 @@ class DelayCompensated:
         n = np.shape(position)[0]
         if self.in_flight.shape[0] != n:
             self.reset(n)
-        measured = dynamics.initial_state(np.asarray(position, dtype=float),
-                                          np.asarray(quaternion, dtype=float),
-                                          np.asarray(nu, dtype=float),
-                                          self.vehicle.num_thrusters)
-        x = measured.x
-        x[:, dynamics.NUM_RIGID:] = self.rotor_thrust
-        state = dynamics.SimState(x=x, t=0.0)
+        state = dynamics.initial_state(np.asarray(position, dtype=float),
+                                       np.asarray(quaternion, dtype=float),
+                                       np.asarray(nu, dtype=float), self.vehicle.num_thrusters)
+        state.x[:, dynamics.NUM_RIGID:] = self.rotor_thrust  # the model's, not measured
         if self.delay_s > 0.0:  # the state when this step's command lands
             state = dynamics.step(state, self.in_flight, self.params, dt=self.delay_s)
         self.predicted = state
