@@ -21,6 +21,12 @@ from auvstack import CONTROL_PERIOD_S, DEFAULT_GOAL_POSITION, EPISODE_STEPS, dyn
 from auvstack.vehicle import Vehicle, load_vehicle
 from controller_node import task
 
+CRITIC_OBSERVATIONS = ("actor", "privileged")
+#: the critics' own entries (``privileged_observation``): mass, buoyancy and damping scale,
+#: each thruster's strength, the current's north and east, the episode's steady delay
+PRIVILEGED_DIM = 3 + task.ACT_DIM + 2 + 1
+PRIVILEGED_CURRENT_SCALE = 0.5  # m/s
+
 DEFAULT_RANDOMIZATION = {"mass": 0.1, "buoyancy": 0.01, "damping": 0.2, "thrust": 0.15,
                          "current": 0.0, "failed_thruster": 0.0}
 
@@ -51,10 +57,22 @@ class EnvConfig:
     latency: dict | None = None
     #: 'paper' (the 20 entries) or 'integral' (+ the pose-error integral, task.py)
     observation: str = "paper"
+    #: 'actor': the critics see the policy's observation. 'privileged': they also see the
+    #: model the episode drew (``privileged_observation``), which the policy never sees:
+    #: the asymmetric actor-critic of Pinto et al. 2018. The environment's observation is
+    #: then the policy's entries followed by ``PRIVILEGED_DIM`` more.
+    critic_observation: str = "actor"
+
+    @property
+    def policy_obs_dim(self) -> int:
+        """Entries of the policy's observation (the runtime's, task.OBSERVATIONS)."""
+        return task.OBSERVATIONS[self.observation]
 
     @property
     def obs_dim(self) -> int:
-        return task.OBSERVATIONS[self.observation]
+        """Entries of the environment's observation (the policy's, + the critics' own)."""
+        extra = PRIVILEGED_DIM if self.critic_observation == "privileged" else 0
+        return self.policy_obs_dim + extra
 
     def validate(self) -> None:
         if self.reward not in task.REWARDS:
@@ -65,6 +83,9 @@ class EnvConfig:
         if self.observation not in task.OBSERVATIONS:
             raise ValueError(f"observation '{self.observation}' unknown; choose "
                              f"{list(task.OBSERVATIONS)}")
+        if self.critic_observation not in CRITIC_OBSERVATIONS:
+            raise ValueError(f"critic_observation '{self.critic_observation}' unknown; choose "
+                             f"{list(CRITIC_OBSERVATIONS)}")
         if self.episode_steps < 1 or self.reward_scale <= 0:
             raise ValueError("episode_steps must be >= 1 and reward_scale > 0")
         r = self.randomization
@@ -134,6 +155,22 @@ def _randomize(params: dynamics.Params, vehicle: Vehicle, idx: np.ndarray, rng, 
                                                    speed * np.sin(heading), np.zeros(k)])
 
 
+def privileged_observation(params: dynamics.Params, nominal: dynamics.Params,
+                           episode_delay_s: np.ndarray) -> np.ndarray:
+    """What the critics see of each environment's model, (N, ``PRIVILEGED_DIM``), each entry
+    in [-1, 1]: the mass, buoyancy and linear-damping scale - 1 against ``nominal`` (one
+    vehicle's parameters), each thruster's strength - 1 (-1: failed), the current's north and
+    east over ``PRIVILEGED_CURRENT_SCALE``, and the steady delay over the control period."""
+    def ratio(name):
+        return getattr(params, name) / getattr(nominal, name)
+
+    entries = np.column_stack([ratio("mass") - 1, ratio("buoyancy") - 1,
+                               ratio("linear_damping")[:, 0] - 1, params.thrust_scale - 1,
+                               params.current_ned[:, :2] / PRIVILEGED_CURRENT_SCALE,
+                               np.asarray(episode_delay_s) / CONTROL_PERIOD_S])
+    return np.clip(entries, -1.0, 1.0)
+
+
 class AUVBatch:
     """N environments as arrays; the shared engine of the VecEnv and the gym Env."""
 
@@ -143,6 +180,7 @@ class AUVBatch:
         self.config = config
         self.vehicle = load_vehicle(config.vehicle)
         self.params = dynamics.make_params(self.vehicle, n)
+        self.nominal_params = dynamics.make_params(self.vehicle, 1)
         self.weights = task.REWARDS[config.reward]
         self.sampler = task.START_DISTRIBUTIONS[config.start_distribution]
         self.rng = np.random.default_rng(seed)
@@ -179,8 +217,12 @@ class AUVBatch:
 
     def observe(self) -> np.ndarray:
         s = self.state
-        return task.observation(s.position, s.quaternion, s.nu, self.prev_action, self.goal,
-                                task.GOAL_QUATERNION, self.integral)
+        obs = task.observation(s.position, s.quaternion, s.nu, self.prev_action, self.goal,
+                               task.GOAL_QUATERNION, self.integral)
+        if self.config.critic_observation == "privileged":
+            model = privileged_observation(self.params, self.nominal_params, self.episode_delay)
+            obs = np.concatenate([obs, model.astype(obs.dtype)], axis=-1)
+        return obs
 
     def _delay(self) -> np.ndarray | None:
         """This step's actuation delay per environment (s), or None without one."""

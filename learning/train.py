@@ -54,7 +54,8 @@ _OPTIONAL = {"top_quantiles_to_drop_per_net", "n_quantiles", "n_critics", "ent_c
              "action_noise_std", "max_wall_time_s", "init_from", "learning_rate_final",
              "normalize_observations", "demonstrations", "n_steps", "target_entropy"}
 _ENV_KEYS = {"reward", "reward_scale", "start_distribution", "domain_randomization", "vehicle",
-             "actuation_delay_s", "latency", "observation", "randomization"}
+             "actuation_delay_s", "latency", "observation", "randomization",
+             "critic_observation"}
 
 
 def merged(base: dict, override: dict) -> dict:
@@ -171,6 +172,8 @@ def load_config(path: str, overrides: list[str] = ()) -> dict:
     _check_numbers(raw, c)
     _check_net_arch(raw["net_arch"], c)
     _check_env(raw["env"], c)
+    if raw["env"].get("critic_observation") == "privileged" and raw["algo"] == "td3":
+        c.fail("env.critic_observation", "privileged works with algo tqc or sac")
     c.boolean(raw.get("normalize_observations", False), "normalize_observations")
     if "init_from" in raw:
         c.repo_file(raw["init_from"], "init_from", ROOT, "an SB3 checkpoint .zip")
@@ -250,7 +253,13 @@ def net_arch(cfg: dict) -> list | dict:
 def make_model(cfg: dict, env, tensorboard_dir: str | None):
     import torch
 
-    from learning.algorithms import LabSAC, LabTD3, LabTQC
+    from learning.algorithms import (
+        LabSAC,
+        LabTD3,
+        LabTQC,
+        PrivilegedCriticSACPolicy,
+        PrivilegedCriticTQCPolicy,
+    )
 
     torch.set_num_threads(max(1, cfg["torch_threads"]))
     common = dict(
@@ -264,14 +273,20 @@ def make_model(cfg: dict, env, tensorboard_dir: str | None):
     # the automatic α (Haarnoja et al. 2018) drives the policy's entropy to target_entropy
     entropy = dict(ent_coef=cfg.get("ent_coef", "auto"),
                    target_entropy=float(cfg.get("target_entropy", -env.action_space.shape[0])))
+    env_config = EnvConfig(**cfg["env"])
+    privileged = env_config.critic_observation == "privileged"
+    if privileged:  # the actor reads the policy's entries, the critics all (algorithms.py)
+        common["policy_kwargs"]["actor_obs_dim"] = env_config.policy_obs_dim
     if cfg["algo"] == "tqc":
         pk = common["policy_kwargs"]
         pk["n_quantiles"] = cfg.get("n_quantiles", 25)
         pk["n_critics"] = cfg.get("n_critics", 2)
-        return LabTQC("MlpPolicy", env, top_quantiles_to_drop_per_net=cfg.get(
-            "top_quantiles_to_drop_per_net", 2), **entropy, **common)
+        return LabTQC(PrivilegedCriticTQCPolicy if privileged else "MlpPolicy", env,
+                      top_quantiles_to_drop_per_net=cfg.get("top_quantiles_to_drop_per_net", 2),
+                      **entropy, **common)
     if cfg["algo"] == "sac":
-        return LabSAC("MlpPolicy", env, **entropy, **common)
+        return LabSAC(PrivilegedCriticSACPolicy if privileged else "MlpPolicy", env,
+                      **entropy, **common)
     # TD3's policy is deterministic: it explores only through added Gaussian action noise
     # (Fujimoto et al. 2018 use σ = 0.1 of the action range; SB3's default is none).
     from stable_baselines3.common.noise import NormalActionNoise

@@ -26,6 +26,7 @@ from learning.env import AUVBatch, EnvConfig
     ("env.randomization={current: 2.0}", "env.randomization"),
     ("env.randomization={wind: 0.1}", "env.randomization"),
     ("env.randomization={failed_thruster: -0.5}", "env.randomization"),
+    ("env.critic_observation=oracle", "env.critic_observation"),
 ])
 def test_a_bad_training_option_exits_2_with_one_line(override, needle):
     r = run_cli("-m", "learning.train", "--config", "learning/config/train_tqc_hp.yaml",
@@ -160,3 +161,61 @@ def test_a_policy_controller_feeds_the_integral_exactly_as_the_env_does():
         env.step(policy(obs))
     assert np.abs(env.integral[:3]).max() > 0.01
     np.testing.assert_array_equal(controller.integral, env.integral)
+
+
+def test_privileged_critics_see_the_drawn_model_and_the_policy_does_not(tmp_path, capsys):
+    """env.critic_observation=privileged: the env's observation is the policy's followed
+    by the episode's model (a failed thruster reads -1, the nominal model 0); the actor
+    reads the first entries only, so the export is the runtime's 26-input MLP and acts
+    as the actor on the whole observation; the critics take every entry; a checkpoint
+    loads with the same actor; TD3 has no such policy (one line)."""
+    from controller_node.policy_export import MLPPolicy
+    from learning import train
+    from learning.algorithms import LabTQC
+    from learning.env import PRIVILEGED_DIM, AUVVecEnv, privileged_observation
+    from learning.export import export
+    from tests.test_env import tiny_training_config
+
+    dim = task.OBSERVATIONS["integral"]
+    config = EnvConfig(observation="integral", critic_observation="privileged",
+                       domain_randomization=True,
+                       latency={"delay_s": [0.01, 0.04], "jitter_s": 0.0},
+                       randomization={"failed_thruster": 1.0, "current": 0.2})
+    batch = AUVBatch(16, config, seed=5)
+    batch.reset_indices(np.arange(16))
+    obs = batch.observe()
+    assert obs.shape == (16, dim + PRIVILEGED_DIM) == (16, config.obs_dim)
+    np.testing.assert_array_equal(obs[:, :dim], task.observation(
+        batch.state.position, batch.state.quaternion, batch.state.nu, batch.prev_action,
+        batch.goal, task.GOAL_QUATERNION, batch.integral))
+    thrust = obs[:, dim + 3:dim + 3 + task.ACT_DIM]
+    assert np.all(np.sum(thrust == -1.0, axis=1) == 1)  # one thruster failed in each env
+    np.testing.assert_allclose(obs[:, -1], batch.episode_delay / 0.05, atol=1e-6)
+    np.testing.assert_allclose(np.hypot(obs[:, -3], obs[:, -2]) * 0.5,
+                               np.hypot(*batch.params.current_ned[:, :2].T), atol=1e-6)
+    nominal = AUVBatch(2, EnvConfig(), seed=0)
+    assert not privileged_observation(nominal.params, nominal.nominal_params,
+                                      nominal.episode_delay).any()
+
+    path = tmp_path / "p.yaml"
+    robust_env = train.load_config("learning/config/train_tqc_hp_robust.yaml")["env"]
+    tiny_training_config(path, net_arch={"pi": [24, 12], "qf": [16, 16]},
+                         env={**robust_env, "critic_observation": "privileged"})
+    cfg = train.load_config(str(path))
+    model = train.make_model(cfg, AUVVecEnv(cfg["n_envs"], EnvConfig(**cfg["env"])), None)
+    model.learn(300)
+    critic_inputs = model.critic.q_networks[0][0].in_features
+    assert critic_inputs == dim + PRIVILEGED_DIM + task.ACT_DIM
+    policy = MLPPolicy.load(export(model, tmp_path / "p.safetensors", {}))
+    assert policy.obs_dim == dim and policy.observation == "integral"
+    full = np.random.default_rng(2).uniform(-1, 1, (200, dim + PRIVILEGED_DIM)).astype(np.float32)
+    expected, _ = model.predict(full, deterministic=True)
+    np.testing.assert_allclose(policy(full[:, :dim]), expected, atol=1e-5)
+    model.save(tmp_path / "ckpt.zip")
+    loaded = LabTQC.load(tmp_path / "ckpt.zip", device="cpu")
+    np.testing.assert_array_equal(loaded.predict(full, deterministic=True)[0], expected)
+
+    tiny_training_config(path, algo="td3", env={"critic_observation": "privileged"})
+    assert train.main(["--config", str(path)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "env.critic_observation" in err[0]
