@@ -1,6 +1,6 @@
 """Gymnasium environment and batched SB3 VecEnv over the simulator's batched core.
 
-Both drive ``sim_node.dynamics.step`` — the same dynamics that sim_node runs — and use
+Both drive ``auvstack.dynamics.step`` — the same dynamics that sim_node runs — and use
 :mod:`controller_node.task` for observation and reward. ``AUVVecEnv`` steps all N
 environments in one call of the compiled core (no Python loop over environments).
 
@@ -33,7 +33,7 @@ DEFAULT_RANDOMIZATION = {"mass": 0.1, "buoyancy": 0.01, "damping": 0.2, "thrust"
 
 @dataclass
 class EnvConfig:
-    """Options of the training environment (all documented in README, 'TQC')."""
+    """Options of the training environment (docs/training.md, "Optional config keys")."""
 
     vehicle: str = "mola"
     reward: str = "tqc-hp"  # key of task.REWARDS
