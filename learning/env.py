@@ -193,6 +193,7 @@ class AUVBatch:
         self.steps = np.zeros(n, dtype=int)
         self.episode_return = np.zeros(n)
         self.episode_delay = np.zeros(n)  # s, with ``latency``: this episode's steady part
+        self.model_entries = self._model_entries()
 
     def reset_indices(self, idx: np.ndarray) -> None:
         if len(idx) == 0:
@@ -214,14 +215,22 @@ class AUVBatch:
         if self.config.latency is not None:  # drawn only when asked: the stream stays
             low, high = self.config.latency["delay_s"]
             self.episode_delay[idx] = self.rng.uniform(low, high, len(idx))
+        self.model_entries = self._model_entries()
+
+    def _model_entries(self) -> np.ndarray | None:
+        """The critics' own entries, with ``critic_observation: privileged``: they change
+        only when an episode draws its model, so they are made here, not every step."""
+        if self.config.critic_observation != "privileged":
+            return None
+        return privileged_observation(self.params, self.nominal_params,
+                                      self.episode_delay).astype(np.float32)
 
     def observe(self) -> np.ndarray:
         s = self.state
         obs = task.observation(s.position, s.quaternion, s.nu, self.prev_action, self.goal,
                                task.GOAL_QUATERNION, self.integral)
-        if self.config.critic_observation == "privileged":
-            model = privileged_observation(self.params, self.nominal_params, self.episode_delay)
-            obs = np.concatenate([obs, model.astype(obs.dtype)], axis=-1)
+        if self.model_entries is not None:
+            obs = np.concatenate([obs, self.model_entries], axis=-1)
         return obs
 
     def _delay(self) -> np.ndarray | None:
