@@ -37,6 +37,9 @@ class EnvConfig:
 
     vehicle: str = "mola"
     reward: str = "tqc-hp"  # key of task.REWARDS
+    #: α1..α6 of eq. 5, six numbers <= 0, in place of ``reward``'s Table I weights
+    #: (e.g. z weighted as x and y); ``None``: Table I's.
+    reward_weights: tuple | None = None
     reward_scale: float = 1.0
     start_distribution: str = "wide"  # 'paper' or 'wide' (task.START_DISTRIBUTIONS)
     episode_steps: int = EPISODE_STEPS
@@ -77,6 +80,11 @@ class EnvConfig:
     def validate(self) -> None:
         if self.reward not in task.REWARDS:
             raise ValueError(f"reward '{self.reward}' unknown; choose {list(task.REWARDS)}")
+        w = self.reward_weights
+        if w is not None and not (isinstance(w, (list, tuple)) and len(w) == 6
+                                  and all(_is_number(a) and a <= 0 for a in w)):
+            raise ValueError(f"reward_weights must be six numbers <= 0 (α1..α6 of eq. 5), "
+                             f"got {w!r}")
         if self.start_distribution not in task.START_DISTRIBUTIONS:
             raise ValueError(f"start_distribution '{self.start_distribution}' unknown; "
                              f"choose {list(task.START_DISTRIBUTIONS)}")
@@ -181,7 +189,8 @@ class AUVBatch:
         self.vehicle = load_vehicle(config.vehicle)
         self.params = dynamics.make_params(self.vehicle, n)
         self.nominal_params = dynamics.make_params(self.vehicle, 1)
-        self.weights = task.REWARDS[config.reward]
+        self.weights = (task.REWARDS[config.reward] if config.reward_weights is None
+                        else task.RewardWeights(tuple(float(a) for a in config.reward_weights)))
         self.sampler = task.START_DISTRIBUTIONS[config.start_distribution]
         self.rng = np.random.default_rng(seed)
         self.goal = np.asarray(config.goal, dtype=float)
