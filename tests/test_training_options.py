@@ -27,6 +27,9 @@ from learning.env import AUVBatch, EnvConfig
     ("env.randomization={wind: 0.1}", "env.randomization"),
     ("env.randomization={failed_thruster: -0.5}", "env.randomization"),
     ("env.critic_observation=oracle", "env.critic_observation"),
+    ("env.reward_weights=[-4, -4, -3]", "env.reward_weights"),
+    ("env.reward_weights=[-4, -4, 3, -1.8, -1, 0]", "env.reward_weights"),
+    ("env.reward_weights=fast", "env.reward_weights"),
 ])
 def test_a_bad_training_option_exits_2_with_one_line(override, needle):
     r = run_cli("-m", "learning.train", "--config", "learning/config/train_tqc_hp.yaml",
@@ -34,6 +37,23 @@ def test_a_bad_training_option_exits_2_with_one_line(override, needle):
     lines = r.stderr.strip().splitlines()
     assert r.returncode == 2 and len(lines) == 1, r.stderr
     assert needle in lines[0]
+
+
+def test_reward_weights_replace_table_one_s_and_only_them():
+    """env.reward_weights: the env's reward is eq. 5 with those α, on the same state."""
+    alpha = (-4.0, -4.0, -4.0, -1.8, -1.0, 0.0)
+    rewards = []
+    for weights in (None, alpha):
+        batch = AUVBatch(8, EnvConfig(reward="tqc-hp", reward_weights=weights, reward_scale=0.1),
+                         seed=5)
+        batch.reset_indices(np.arange(8))
+        r, _ = batch.step(np.full((8, task.ACT_DIM), 0.2))
+        rewards.append(r)
+        assert batch.weights.alpha == (task.TQC_HP.alpha if weights is None else alpha)
+    e_p, _ = task.pose_error(batch.state.position, batch.state.quaternion, batch.goal,
+                             task.GOAL_QUATERNION)
+    # Only α3 differs (-4 against Table I's -3): the difference is -0.1·|e_z|.
+    np.testing.assert_allclose(rewards[1] - rewards[0], -0.1 * np.abs(e_p[:, 2]), atol=1e-6)
 
 
 def test_latency_and_a_per_step_delay_together_exit_2_naming_latency():
