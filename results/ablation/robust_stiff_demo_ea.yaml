@@ -1,5 +1,5 @@
 # robust_hp_seeding_ea.yaml seeded by TQC-HP robust's demonstrator at 0.6 ν_max rather than the
-# tuned PID at 0.7 (sweeps/robust_round3.yaml). On the nominal grid that demonstrator
+# tuned PID at 0.7 (sweeps/robust_weights_demo.yaml). On the nominal grid that demonstrator
 # draws less power than the tuned PID at 0.7 and is closer in z and θ
 # (learning/config/pid_demo_hp_robust.yaml).
 base: results/ablation/robust_hp_seeding_ea.yaml
