@@ -1,24 +1,26 @@
-"""How much power the tuned PID saves by cruising slower (729 grid, in-process).
+"""How much power a PID saves by cruising slower (729 grid, in-process).
 
-    python learning/pid_speed_limit.py [SCALE ...]        (default 1.0 0.85 0.7 0.5)
+    python learning/pid_speed_limit.py [--gains GAINS.yaml] [SCALE ...]
+                                                        (default 1.0 0.85 0.7 0.5)
 
 Each SCALE multiplies the outer loop's output limit ν_max (the commanded-twist
-saturation of the cascade, ``controller_node.pid``) and leaves every gain alone.
-Prints Table II's metrics and the power change against SCALE = 1: the trade an
-energy-aware controller can make, since drag power grows with speed (quadratic damping,
-Fossen 2021 eq. 6.63) and the T200's electrical power faster than its thrust.
+saturation of the cascade, ``controller_node.pid``) and leaves every gain alone; the
+gains are MOLA's tuned ones unless ``--gains`` names another file (e.g. a demonstrator's,
+``learning/config/pid_demo_hp_robust.yaml``). Prints Table II's metrics and the power
+change against SCALE = 1: the trade an energy-aware controller can make, since drag power
+grows with speed (quadratic damping, Fossen 2021 eq. 6.63) and the T200's electrical
+power faster than its thrust.
 """
 
 from __future__ import annotations
 
 import sys
 
-from auvstack.vehicle import load_vehicle
-from evaluation.rollout import evaluate, paper_grid, rollout
-from learning.demonstrations import demonstrator
-from power_monitor.model import PowerModel
+from auvstack.cli import OneLineArgumentParser, run_main
+from auvstack.errors import ConfigError
 
 FIELDS = ("rmse_x", "rmse_y", "rmse_z", "rmse_theta", "settling_time_s", "mean_power_w")
+DEFAULT_SCALES = (0.85, 0.7, 0.5)
 
 
 def metric_cells(summary: dict) -> str:
@@ -27,15 +29,28 @@ def metric_cells(summary: dict) -> str:
                       f"{summary[f][0]:.0f}" for f in FIELDS)
 
 
-def main(scales: list[float]) -> int:
+def speed_limit_table(scales: list[float], gains: str | None = None) -> int:
+    """Print the table of the module docstring for ``scales`` (1 first, always)."""
+    from auvstack.vehicle import load_vehicle
+    from controller_node.pid import load_gains
+    from evaluation.rollout import evaluate, paper_grid, rollout
+    from learning import REPO_ROOT
+    from learning.demonstrations import demonstrator
+    from power_monitor.model import PowerModel
+
+    for scale in scales:
+        if not scale > 0:
+            raise ConfigError(f"SCALE must be > 0, got {scale:g}")
+    if gains is not None:
+        load_gains(REPO_ROOT / gains)  # a missing or malformed file: one line naming it
     vehicle = load_vehicle("mola")
     power = PowerModel(vehicle.supply_voltage)
     base_power = None
     print("| ν_max scale | settled | RMSE x | RMSE y | RMSE z | RMSE θ | t_s (s) | power (W) "
-          "| power vs tuned |")
+          "| power vs scale 1 |")
     print("|---|---|---|---|---|---|---|---|---|")
     for scale in [1.0] + [s for s in scales if s != 1.0]:
-        s = evaluate(rollout(demonstrator(vehicle, scale), paper_grid(), vehicle),
+        s = evaluate(rollout(demonstrator(vehicle, scale, gains), paper_grid(), vehicle),
                      power).summary()
         base_power = base_power or s["mean_power_w"][0]
         print(f"| {scale:g} | {s['settled']}/729 | {metric_cells(s)} | "
@@ -43,5 +58,16 @@ def main(scales: list[float]) -> int:
     return 0
 
 
+def main(argv=None) -> int:
+    p = OneLineArgumentParser(prog="learning/pid_speed_limit.py", description=__doc__)
+    p.add_argument("scales", nargs="*", type=float, metavar="SCALE",
+                   help=f"ν_max factors (default {' '.join(map(str, DEFAULT_SCALES))})")
+    p.add_argument("--gains", default=None,
+                   help="a PID gains file, relative to the repository (default: the tuned)")
+    args = p.parse_args(argv)
+    return run_main("pid_speed_limit",
+                    lambda: speed_limit_table(args.scales or list(DEFAULT_SCALES), args.gains))
+
+
 if __name__ == "__main__":
-    sys.exit(main([float(a) for a in sys.argv[1:]] or [0.85, 0.7, 0.5]))
+    sys.exit(main())

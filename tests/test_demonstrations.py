@@ -6,6 +6,7 @@ import json
 
 import numpy as np
 import pytest
+from conftest import run_cli
 
 from auvstack.config import Checker
 from auvstack.errors import ConfigError
@@ -350,3 +351,14 @@ def test_q_filter_keeps_the_pull_only_where_the_critics_prefer_the_demonstration
                          ent_coef="auto_0.01", demonstrations={**DEMO_BLOCK, "bc_q_filter": True})
     assert train.main(["--config", str(path), "--out", str(tmp_path / "run")]) == 0
     assert "Q filter kept" in capsys.readouterr().err  # the progress line reports the share
+
+
+@pytest.mark.parametrize("args,needle", [
+    (("0.7", "-0.5"), "SCALE must be > 0"),
+    (("--gains", "learning/config/no_such.yaml", "0.7"), "no_such.yaml"),
+    (("fast",), "SCALE"),
+])
+def test_the_speed_limit_table_refuses_a_bad_scale_or_gains_file_in_one_line(args, needle):
+    r = run_cli("learning/pid_speed_limit.py", *args)
+    lines = r.stderr.strip().splitlines()
+    assert r.returncode == 2 and len(lines) == 1 and needle in lines[0], r.stderr

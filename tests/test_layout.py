@@ -54,7 +54,7 @@ CLIS = ["sim_node.__main__", "controller_node.__main__", "power_monitor.__main__
         "evaluation.ship_results", "evaluation.fig2", "evaluation.analysis.reward_terms",
         "evaluation.analysis.thrust_envelope", "evaluation.analysis.fig3_start",
         "evaluation.analysis.latency",
-        "learning.pid_demonstrator"]
+        "learning.pid_demonstrator", "learning.pid_speed_limit"]
 
 
 def _parsers_of(module_name: str, monkeypatch) -> list:
