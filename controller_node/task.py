@@ -74,8 +74,12 @@ class RewardWeights:
     alpha: tuple[float, float, float, float, float, float]
 
     def __post_init__(self):
-        if len(self.alpha) != 6 or any(a > 0 for a in self.alpha):
-            raise ValueError(f"reward weights must be six values <= 0, got {self.alpha}")
+        a = self.alpha
+        if not (isinstance(a, (list, tuple)) and len(a) == 6 and all(
+                isinstance(v, (int, float)) and not isinstance(v, bool) and v <= 0 for v in a)):
+            raise ValueError(f"reward weights must be six numbers <= 0 (α1..α6 of eq. 5), "
+                             f"got {a!r}")
+        object.__setattr__(self, "alpha", tuple(float(v) for v in a))
 
 
 TQC_HP = RewardWeights((-4.0, -4.0, -3.0, -1.8, -1.0, 0.0))

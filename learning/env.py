@@ -72,6 +72,13 @@ class EnvConfig:
         return task.OBSERVATIONS[self.observation]
 
     @property
+    def weights(self) -> task.RewardWeights:
+        """α1..α6 of eq. 5: ``reward_weights`` if given, else ``reward``'s (Table I)."""
+        if self.reward_weights is None:
+            return task.REWARDS[self.reward]
+        return task.RewardWeights(self.reward_weights)
+
+    @property
     def obs_dim(self) -> int:
         """Entries of the environment's observation (the policy's, + the critics' own)."""
         extra = PRIVILEGED_DIM if self.critic_observation == "privileged" else 0
@@ -80,11 +87,8 @@ class EnvConfig:
     def validate(self) -> None:
         if self.reward not in task.REWARDS:
             raise ValueError(f"reward '{self.reward}' unknown; choose {list(task.REWARDS)}")
-        w = self.reward_weights
-        if w is not None and not (isinstance(w, (list, tuple)) and len(w) == 6
-                                  and all(_is_number(a) and a <= 0 for a in w)):
-            raise ValueError(f"reward_weights must be six numbers <= 0 (α1..α6 of eq. 5), "
-                             f"got {w!r}")
+        if self.reward_weights is not None:  # RewardWeights checks its six numbers <= 0
+            task.RewardWeights(self.reward_weights)
         if self.start_distribution not in task.START_DISTRIBUTIONS:
             raise ValueError(f"start_distribution '{self.start_distribution}' unknown; "
                              f"choose {list(task.START_DISTRIBUTIONS)}")
@@ -189,8 +193,7 @@ class AUVBatch:
         self.vehicle = load_vehicle(config.vehicle)
         self.params = dynamics.make_params(self.vehicle, n)
         self.nominal_params = dynamics.make_params(self.vehicle, 1)
-        self.weights = (task.REWARDS[config.reward] if config.reward_weights is None
-                        else task.RewardWeights(tuple(float(a) for a in config.reward_weights)))
+        self.weights = config.weights
         self.sampler = task.START_DISTRIBUTIONS[config.start_distribution]
         self.rng = np.random.default_rng(seed)
         self.goal = np.asarray(config.goal, dtype=float)

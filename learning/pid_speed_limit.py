@@ -32,26 +32,25 @@ def metric_cells(summary: dict) -> str:
 def speed_limit_table(scales: list[float], gains: str | None = None) -> int:
     """Print the table of the module docstring for ``scales`` (1 first, always)."""
     from auvstack.vehicle import load_vehicle
-    from controller_node.pid import load_gains
     from evaluation.rollout import evaluate, paper_grid, rollout
-    from learning import REPO_ROOT
     from learning.demonstrations import demonstrator
     from power_monitor.model import PowerModel
 
     for scale in scales:
         if not scale > 0:
             raise ConfigError(f"SCALE must be > 0, got {scale:g}")
-    if gains is not None:
-        load_gains(REPO_ROOT / gains)  # a missing or malformed file: one line naming it
     vehicle = load_vehicle("mola")
+    # Every PID built before the table starts: a missing or malformed gains file is one
+    # line naming it, not a table cut short.
+    pids = {scale: demonstrator(vehicle, scale, gains)
+            for scale in [1.0] + [s for s in scales if s != 1.0]}
     power = PowerModel(vehicle.supply_voltage)
     base_power = None
     print("| ν_max scale | settled | RMSE x | RMSE y | RMSE z | RMSE θ | t_s (s) | power (W) "
           "| power vs scale 1 |")
     print("|---|---|---|---|---|---|---|---|---|")
-    for scale in [1.0] + [s for s in scales if s != 1.0]:
-        s = evaluate(rollout(demonstrator(vehicle, scale, gains), paper_grid(), vehicle),
-                     power).summary()
+    for scale, pid in pids.items():
+        s = evaluate(rollout(pid, paper_grid(), vehicle), power).summary()
         base_power = base_power or s["mean_power_w"][0]
         print(f"| {scale:g} | {s['settled']}/729 | {metric_cells(s)} | "
               f"{100 * (s['mean_power_w'][0] / base_power - 1):+.0f} % |")
