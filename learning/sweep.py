@@ -429,11 +429,11 @@ def run_sweep(sweep: Sweep, out: Path, cpus_per_trial: float | None = None,
                 result = ray.get(ref)
                 results[t.name] = result
                 say(f"[sweep {sweep.name}] {len(results)}/{len(sweep.trials)} done, "
-                    f"{len(pending)} running, {time.monotonic() - t0:.0f} s: {t.name}: "
+                    f"{len(pending)} to go, {time.monotonic() - t0:.0f} s: {t.name}: "
                     + trial_line(result))
             if not ready:
                 say(f"[sweep {sweep.name}] {len(results)}/{len(sweep.trials)} done, "
-                    f"{len(pending)} running, {time.monotonic() - t0:.0f} s")
+                    f"{len(pending)} to go, {time.monotonic() - t0:.0f} s")
         ray.shutdown()
     return results
 
