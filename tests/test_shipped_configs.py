@@ -28,7 +28,8 @@ def _rel(path: Path) -> str:
 def test_the_globs_find_the_shipped_files():
     names = {_rel(p) for p in TRAINING_CONFIGS}
     assert {"learning/config/train_tqc_hp.yaml", "learning/config/train_tqc_ea_robust.yaml",
-            "results/ablation/robust_stiff_demo_ft_065_ea.yaml"} <= names
+            "results/ablation/robust_stiff_demo_ft_065_ea.yaml",
+            "results/ablation/robust_tuned_demo_ea.yaml"} <= names
     assert "sweeps/robust_tqc.yaml" in {_rel(p) for p in SWEEP_FILES}
     assert "learning/config/pid_demo_hp_robust.yaml" in {_rel(p) for p in GAINS_FILES}
 
@@ -54,3 +55,13 @@ def test_sweep_file_loads(path):
 @pytest.mark.parametrize("path", GAINS_FILES, ids=_rel)
 def test_gains_file_loads(path):
     load_gains(path)
+
+
+def test_the_shipped_robust_tqc_ea_recipe_is_its_last_ablation_row():
+    """train_tqc_ea_robust.yaml spells out the recipe that the chain of ablation rows ends
+    in; the two must not drift apart, or the rows stop explaining the shipped policy."""
+    shipped = load_config("learning/config/train_tqc_ea_robust.yaml")
+    row = load_config("results/ablation/robust_stiff_demo_ft_063_ea.yaml")
+    assert shipped.pop("name") == "tqc-ea-robust"
+    row.pop("name")
+    assert shipped == row

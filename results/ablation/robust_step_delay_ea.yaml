@@ -1,6 +1,6 @@
-# train_tqc_ea_robust.yaml with the delay drawn anew every step, U(0, 50) ms, and a thruster
+# robust_tuned_demo_ea.yaml with the delay drawn anew every step, U(0, 50) ms, and a thruster
 # failed in 2 of 10 episodes (sweeps/robust_step_delay_ea.yaml).
-base: learning/config/train_tqc_ea_robust.yaml
+base: results/ablation/robust_tuned_demo_ea.yaml
 name: robust-step-delay-ea
 env:
   latency: null

@@ -6,11 +6,13 @@ demonstrations:
   actor_frozen_env_steps: 40000
   actor_learning_rate_scale: 0.1
   bc_log_std: -2.0
+  bc_saturation_weight: 1.0
   bc_steps: 4000
   bc_weight: 20.0
-  bc_weight_until_env_steps: 1000000
-  dagger_iterations: 8
-  demonstrator_twist_limit_scale: 0.7
+  bc_weight_until_env_steps: 3000000
+  dagger_iterations: 24
+  demonstrator_gains: learning/config/pid_demo_hp_robust.yaml
+  demonstrator_twist_limit_scale: 0.63
   episodes_per_env: 2
 ent_coef: auto_0.01
 env:
@@ -25,7 +27,7 @@ env:
     buoyancy: 0.15
     current: 0.2
     damping: 0.15
-    failed_thruster: 0.3
+    failed_thruster: 0.5
     mass: 0.15
     thrust: 0.15
   reward: tqc-ea
@@ -44,8 +46,12 @@ n_quantiles: 25
 n_steps: 8
 name: tqc-ea-robust
 net_arch:
-- 256
-- 256
+  pi:
+  - 400
+  - 300
+  qf:
+  - 256
+  - 256
 seed: 1
 tau: 0.005
 top_quantiles_to_drop_per_net: 5
