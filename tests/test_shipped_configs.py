@@ -57,11 +57,18 @@ def test_gains_file_loads(path):
     load_gains(path)
 
 
-def test_the_shipped_robust_tqc_ea_recipe_is_its_last_ablation_row():
-    """train_tqc_ea_robust.yaml spells out the recipe that the chain of ablation rows ends
-    in; the two must not drift apart, or the rows stop explaining the shipped policy."""
-    shipped = load_config("learning/config/train_tqc_ea_robust.yaml")
-    row = load_config("results/ablation/robust_stiff_demo_ft_063_ea.yaml")
-    assert shipped.pop("name") == "tqc-ea-robust"
-    row.pop("name")
-    assert shipped == row
+# A shipped recipe that spells out the ablation row it came from, by its shipped name.
+SHIPPED_ROWS = [("learning/config/train_tqc_hp.yaml", "tqc-hp",
+                 "results/ablation/seeded_stiff_d24_sat_pi400_hp.yaml"),
+                ("learning/config/train_tqc_ea_robust.yaml", "tqc-ea-robust",
+                 "results/ablation/robust_stiff_demo_ft_063_ea.yaml")]
+
+
+@pytest.mark.parametrize(("recipe", "name", "row"), SHIPPED_ROWS, ids=lambda v: str(v))
+def test_a_shipped_recipe_is_the_ablation_row_it_came_from(recipe, name, row):
+    """The shipped config spells out the recipe that a chain of ablation rows ends in; the
+    two must not drift apart, or the rows stop explaining the shipped policy."""
+    shipped, ablation_row = load_config(recipe), load_config(row)
+    assert shipped.pop("name") == name
+    ablation_row.pop("name")
+    assert shipped == ablation_row
