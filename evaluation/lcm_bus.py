@@ -31,10 +31,20 @@ class Bus:
         while time.monotonic() < end:
             self.lc.handle_timeout(20)
 
+    def drain(self, wait_ms: int = 20, most: int = 10_000) -> None:
+        """Handle everything already queued (after waiting up to ``wait_ms`` for the first)."""
+        if self.lc.handle_timeout(wait_ms) <= 0:
+            return
+        for _ in range(most):
+            if self.lc.handle_timeout(0) <= 0:
+                return
+
     def wait_for(self, predicate, timeout: float, what: str) -> None:
         end = time.monotonic() + timeout
         while time.monotonic() < end:
-            self.lc.handle_timeout(20)
+            # The predicate runs once per backlog, not once per message: a predicate that
+            # decodes what arrived would otherwise fall behind a busy bus.
+            self.drain()
             if predicate():
                 return
         raise AssertionError(f"timed out after {timeout} s waiting for {what}")

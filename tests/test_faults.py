@@ -119,7 +119,9 @@ def test_garbage_on_every_channel_changes_nothing(procs, lcm_url):
     start_lockstep_stack(procs, lcm_url, "pid", noise="off")
     bus = Bus(lcm_url)
     steps = 1500
+    t_clean = time.monotonic()
     clean = run_lockstep_episode(bus, FIG3_START, steps)
+    clean_s = time.monotonic() - t_clean
     valid = {"imu": senlcm.imu_t().encode(), "odo": navlcm.odometry_light_t().encode(),
              "tick": auvlcm.sim_tick_t().encode(), "power": auvlcm.power_t().encode()}
     own_type = {"MOLA.IMU": "imu", "MOLA.SIM_STATE": "odo", "MOLA.SIM_TICK": "tick"}
@@ -145,8 +147,11 @@ def test_garbage_on_every_channel_changes_nothing(procs, lcm_url):
         bus.spin(0.005)  # paced: UDP itself must not drop what we want counted
     rate = sent / (time.monotonic() - t_flood)
     end_us = steps * 50_000
+    # The clean run's own duration sets the wait: a loaded machine is slow, not wrong.
     bus.wait_for(lambda: any(t.header.timestamp >= end_us for t in decodable(
-        bus, "MOLA.SIM_TICK", auvlcm.sim_tick_t)[-3:]), 60, "the mission to finish")
+        bus, "MOLA.SIM_TICK", auvlcm.sim_tick_t)[-3:]), max(60.0, 4 * clean_s),
+        "the mission to finish")
+    dirty_s = time.monotonic() - t_flood
     by = {}
     for s in decodable(bus, "MOLA.SIM_STATE", navlcm.odometry_light_t):
         by.setdefault(s.header.timestamp, s)
@@ -159,7 +164,7 @@ def test_garbage_on_every_channel_changes_nothing(procs, lcm_url):
     print(f"\ngarbage: {sent} malformed messages ({rate:.0f}/s) on {len(channels)} channels; "
           f"controller "
           f"counted {rejected} rejected of the {to_controller} sent to its channels; "
-          f"trajectory identical to the clean run")
+          f"trajectory identical to the clean run ({dirty_s:.1f} s against {clean_s:.1f} s clean)")
     assert rejected >= 0.9 * to_controller and rate >= 1000
     for p in procs.procs:
         assert p.poll() is None, f"{p.args} died"
