@@ -1,9 +1,11 @@
 description: on the vehicle - no sim_node; the vehicle's own DVL, IMU and depth drivers (and the ESC bridge) publish the same channels
 record: true               # always record every channel (the recorder, into runs/logs/)
 arguments:
-  controller: pid          # pid, tqc-hp, tqc-ea, or a policy / gains path
+  controller: pid          # pid, tqc-hp, tqc-ea, tqc-hp-robust, tqc-ea-robust, or a policy / gains path
   vehicle: mola
-  compensate_delay: 0    # s: the sensors-to-thrusters latency the controller predicts over (0: off)
+  # s: the sensors-to-thrusters latency the controller predicts over (0: off). One
+  # setting for any latency of 0-50 ms: docs/results.md, "One setting for every delay".
+  compensate_delay: 0.035
   initial_fix: "0,0,0"     # x,y,z (m, NED) where dead reckoning starts
 processes:
   - name: power

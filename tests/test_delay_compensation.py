@@ -84,3 +84,21 @@ def test_controller_node_refuses_a_bad_compensated_delay_in_one_line(value):
     lines = r.stderr.strip().splitlines()
     assert r.returncode == 2 and len(lines) == 1, r.stderr
     assert "--compensate-delay must lie in 0-0.05 s" in lines[0]
+
+
+@pytest.mark.parametrize("value", ["-0.01", "0.2", "nan"])
+def test_the_latency_analysis_refuses_a_bad_fixed_compensation_in_one_line(value):
+    r = run_cli("evaluation/analysis/latency.py", "--fixed", value)
+    lines = r.stderr.strip().splitlines()
+    assert r.returncode == 2 and len(lines) == 1, r.stderr
+    assert "--fixed must lie in 0-0.05 s" in lines[0]
+
+
+def test_the_largest_rmse_change_is_the_largest_in_size_and_keeps_its_sign():
+    from evaluation.analysis.latency import largest_rmse_change
+
+    def run(x, y, z, theta):
+        return {"rmse_x": (x,), "rmse_y": (y,), "rmse_z": (z,), "rmse_theta": (theta,)}
+
+    runs = [run(1.0, 1.0, 0.5, 0.2), run(1.05, 1.0, 0.5, 0.2), run(1.0, 0.9, 0.5, 0.21)]
+    assert largest_rmse_change(runs) == pytest.approx(-0.1)

@@ -187,4 +187,6 @@ def test_the_hardware_launch_records_and_navigates_by_dead_reckoning_only():
                           lf.with_arguments(["initial_fix:=1,2,0.5"]))
     assert cmd[cmd.index("--nav") + 1] == "dead-reckoning"
     assert cmd[cmd.index("--initial-fix") + 1] == "1,2,0.5"
+    # the one compensation docs/results.md measured for every latency of 0-50 ms
+    assert cmd[cmd.index("--compensate-delay") + 1] == "0.035"
     assert "nav" not in lf.arguments  # no way to start the vehicle on ground truth

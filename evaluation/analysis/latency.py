@@ -1,6 +1,7 @@
 """Actuation latency on the 729 grid, with and without the controller's delay compensation.
 
     python evaluation/analysis/latency.py [CONTROLLER ...] [--vehicle mola|bluerov2_heavy]
+                       [--fixed SECONDS]
                        (default: pid tqc-hp tqc-ea tqc-hp-robust tqc-ea-robust)
 
 CONTROLLER is anything ``python -m evaluation --controllers`` takes: pid, a shipped
@@ -10,6 +11,12 @@ flies the robustness protocol's latency cases (``evaluation.robustness``: 20-30 
 (``controller_node.delay_compensation``, ``controller_node --compensate-delay``), and
 the nominal case. Prints one row per controller: settling time and mean power, each
 latency case's change against the nominal, and the episodes settled in each case.
+
+With ``--fixed SECONDS`` every controller compensates that one delay whatever the true
+one is (as a vehicle configured once does: ``launch/hardware.yaml``'s
+``compensate_delay``), flying no latency, 0-10, 20-30 and 40-50 ms; each change is
+against the same controller uncompensated without latency, its Table II row, and a
+column gives the largest change of any RMSE (x, y, z, θ) in any of them.
 """
 
 from __future__ import annotations
@@ -19,12 +26,17 @@ from pathlib import Path
 
 from auvstack.cli import OneLineArgumentParser, run_main
 from auvstack.vehicle import load_vehicle
-from evaluation.robustness import cases, fly
+from controller_node.delay_compensation import check_delay
+from evaluation.robustness import Case, cases, fly
+from evaluation.rollout import Latency
 from power_monitor.model import PowerModel
 
 GROUPS = ("nominal", "latency 25 ms", "latency 25 ms, compensated", "latency 50 ms",
           "latency 50 ms, compensated")
 COLUMNS = ("0 ms", "20-30 ms", "20-30 ms, compensated", "40-50 ms", "40-50 ms, compensated")
+#: ``--fixed``: the true latencies flown, each a steady delay + U(0, 10 ms) (None: none)
+FIXED_LATENCIES = {"0 ms": None, "0-10 ms": Latency(0.0, 0.010),
+                   "20-30 ms": Latency(0.020, 0.010), "40-50 ms": Latency(0.040, 0.010)}
 
 
 def latency_runs(name: str, vehicle_name: str = "mola") -> list[dict]:
@@ -36,12 +48,36 @@ def latency_runs(name: str, vehicle_name: str = "mola") -> list[dict]:
     return [fly(by_group[g], name, power, vehicle) for g in GROUPS]
 
 
-def row(label: str, runs: list[dict]) -> str:
+def fixed_compensation_runs(name: str, compensated_delay_s: float,
+                            vehicle_name: str = "mola") -> list[dict]:
+    """Controller ``name`` uncompensated without latency, then compensating
+    ``compensated_delay_s`` at each latency of :data:`FIXED_LATENCIES`."""
+    vehicle = load_vehicle(vehicle_name)
+    power = PowerModel(vehicle.supply_voltage)
+    runs = [fly(Case("nominal", vehicle), name, power, vehicle)]
+    for label, latency in FIXED_LATENCIES.items():
+        runs.append(fly(Case(label, vehicle, latency=latency,
+                             compensated_delay_s=compensated_delay_s), name, power, vehicle))
+    return runs
+
+
+RMSES = ("rmse_x", "rmse_y", "rmse_z", "rmse_theta")
+
+
+def largest_rmse_change(runs: list[dict]) -> float:
+    """The largest relative change (signed) of x, y, z or θ RMSE against ``runs[0]``."""
+    changes = [r[k][0] / runs[0][k][0] - 1 for r in runs[1:] for k in RMSES]
+    return max(changes, key=abs)
+
+
+def row(label: str, runs: list[dict], with_rmse: bool = False) -> str:
     t0, p0 = runs[0]["settling_time_s"][0], runs[0]["mean_power_w"][0]
     cells = [f"{t0:.2f} s, {p0:.1f} W"]
     for r in runs[1:]:
         t, p = r["settling_time_s"][0], r["mean_power_w"][0]
         cells.append(f"{100 * (t / t0 - 1):+.1f} % / {100 * (p / p0 - 1):+.1f} %")
+    if with_rmse:
+        cells.append(f"{100 * largest_rmse_change(runs):+.1f} %")
     settled = " / ".join(str(r["settled"]) for r in runs)
     return f"| {label} | " + " | ".join(cells) + f" | {settled} of {runs[0]['episodes']} |"
 
@@ -52,16 +88,36 @@ def main(argv: list[str] | None = None) -> int:
                    default=["pid", "tqc-hp", "tqc-ea", "tqc-hp-robust", "tqc-ea-robust"],
                    help="pid, a shipped policy's name, or a gains / policy path")
     p.add_argument("--vehicle", default="mola", help="mola, bluerov2_heavy or PATH.yaml")
+    p.add_argument("--fixed", type=float, default=None, metavar="SECONDS",
+                   help="compensate this one delay at every latency (0-0.05 s)")
     args = p.parse_args(argv)
+    if args.fixed is not None:
+        try:
+            check_delay(args.fixed, "--fixed")
+        except ValueError as e:
+            p.error(str(e))
+
+    if args.fixed is None:
+        columns = [f"{COLUMNS[0]}: t_s, power"] + [f"{c}: t_s / power" for c in COLUMNS[1:]]
+
+        def runs(name):
+            return latency_runs(name, args.vehicle)
+    else:
+        ms = f"{1e3 * args.fixed:g} ms"
+        columns = ["uncompensated, 0 ms: t_s, power"] + [
+            f"{c}, compensating {ms}: t_s / power" for c in FIXED_LATENCIES] + [
+            "x, y, z, θ RMSE: largest change"]
+
+        def runs(name):
+            return fixed_compensation_runs(name, args.fixed, args.vehicle)
 
     def body():
-        print("| controller | " + COLUMNS[0] + ": t_s, power | " + " | ".join(
-            f"{c}: t_s / power" for c in COLUMNS[1:]) + " | settled, case by case |")
-        print("|---|" + "---|" * (len(COLUMNS) + 1))
+        print("| controller | " + " | ".join(columns) + " | settled, case by case |")
+        print("|---|" + "---|" * (len(columns) + 1))
         for name in args.controllers:
             path = Path(name)
             label = path.parent.name if path.suffix == ".safetensors" else name
-            print(row(label, latency_runs(name, args.vehicle)), flush=True)
+            print(row(label, runs(name), with_rmse=args.fixed is not None), flush=True)
 
     return run_main("latency", body)
 
