@@ -15,8 +15,10 @@ latency case's change against the nominal, and the episodes settled in each case
 With ``--fixed SECONDS`` every controller compensates that one delay whatever the true
 one is (as a vehicle configured once does: ``launch/hardware.yaml``'s
 ``compensate_delay``), flying no latency, 0-10, 20-30 and 40-50 ms; each change is
-against the same controller uncompensated without latency, its Table II row, and a
-column gives the largest change of any RMSE (x, y, z, θ) in any of them.
+against the same controller uncompensated without latency, its Table II row. Two
+columns give the largest change of any RMSE (x, y, z, θ) in any of them, and the
+farthest final hold from the goal (the mean over settled episodes, position and
+attitude, ``evaluation.robustness.fly``).
 """
 
 from __future__ import annotations
@@ -78,6 +80,8 @@ def row(label: str, runs: list[dict], with_rmse: bool = False) -> str:
         cells.append(f"{100 * (t / t0 - 1):+.1f} % / {100 * (p / p0 - 1):+.1f} %")
     if with_rmse:
         cells.append(f"{100 * largest_rmse_change(runs):+.1f} %")
+        cells.append(f"{max(r['final_m'] for r in runs[1:]):.3f} m / "
+                     f"{max(r['final_rad'] for r in runs[1:]):.3f} rad")
     settled = " / ".join(str(r["settled"]) for r in runs)
     return f"| {label} | " + " | ".join(cells) + f" | {settled} of {runs[0]['episodes']} |"
 
@@ -106,7 +110,7 @@ def main(argv: list[str] | None = None) -> int:
         ms = f"{1e3 * args.fixed:g} ms"
         columns = ["uncompensated, 0 ms: t_s, power"] + [
             f"{c}, compensating {ms}: t_s / power" for c in FIXED_LATENCIES] + [
-            "x, y, z, θ RMSE: largest change"]
+            "x, y, z, θ RMSE: largest change", "final hold, farthest"]
 
         def runs(name):
             return fixed_compensation_runs(name, args.fixed, args.vehicle)
