@@ -56,7 +56,8 @@ def fixed_compensation_runs(name: str, compensated_delay_s: float,
     ``compensated_delay_s`` at each latency of :data:`FIXED_LATENCIES`."""
     vehicle = load_vehicle(vehicle_name)
     power = PowerModel(vehicle.supply_voltage)
-    runs = [fly(Case("nominal", vehicle), name, power, vehicle)]
+    nominal = next(c for c in cases(vehicle) if c.group == "nominal")
+    runs = [fly(nominal, name, power, vehicle)]
     for label, latency in FIXED_LATENCIES.items():
         runs.append(fly(Case(label, vehicle, latency=latency,
                              compensated_delay_s=compensated_delay_s), name, power, vehicle))
@@ -64,6 +65,8 @@ def fixed_compensation_runs(name: str, compensated_delay_s: float,
 
 
 RMSES = ("rmse_x", "rmse_y", "rmse_z", "rmse_theta")
+#: ``--fixed``'s columns after the cases' (``row(..., with_error_columns=True)``)
+ERROR_COLUMNS = ("x, y, z, θ RMSE: largest change", "final hold, farthest")
 
 
 def largest_rmse_change(runs: list[dict]) -> float:
@@ -72,13 +75,13 @@ def largest_rmse_change(runs: list[dict]) -> float:
     return max(changes, key=abs)
 
 
-def row(label: str, runs: list[dict], with_rmse: bool = False) -> str:
+def row(label: str, runs: list[dict], with_error_columns: bool = False) -> str:
     t0, p0 = runs[0]["settling_time_s"][0], runs[0]["mean_power_w"][0]
     cells = [f"{t0:.2f} s, {p0:.1f} W"]
     for r in runs[1:]:
         t, p = r["settling_time_s"][0], r["mean_power_w"][0]
         cells.append(f"{100 * (t / t0 - 1):+.1f} % / {100 * (p / p0 - 1):+.1f} %")
-    if with_rmse:
+    if with_error_columns:  # ERROR_COLUMNS, in order
         cells.append(f"{100 * largest_rmse_change(runs):+.1f} %")
         cells.append(f"{max(r['final_m'] for r in runs[1:]):.3f} m / "
                      f"{max(r['final_rad'] for r in runs[1:]):.3f} rad")
@@ -109,8 +112,7 @@ def main(argv: list[str] | None = None) -> int:
     else:
         ms = f"{1e3 * args.fixed:g} ms"
         columns = ["uncompensated, 0 ms: t_s, power"] + [
-            f"{c}, compensating {ms}: t_s / power" for c in FIXED_LATENCIES] + [
-            "x, y, z, θ RMSE: largest change", "final hold, farthest"]
+            f"{c}, compensating {ms}: t_s / power" for c in FIXED_LATENCIES] + list(ERROR_COLUMNS)
 
         def runs(name):
             return fixed_compensation_runs(name, args.fixed, args.vehicle)
@@ -121,7 +123,8 @@ def main(argv: list[str] | None = None) -> int:
         for name in args.controllers:
             path = Path(name)
             label = path.parent.name if path.suffix == ".safetensors" else name
-            print(row(label, runs(name), with_rmse=args.fixed is not None), flush=True)
+            print(row(label, runs(name), with_error_columns=args.fixed is not None),
+                  flush=True)
 
     return run_main("latency", body)
 
