@@ -124,3 +124,20 @@ ALGORITHMS = {"tqc": LabTQC, "sac": LabSAC, "td3": LabTD3}
 def algorithm(name: str):
     """The class of a config's ``algo`` (tqc, sac or td3)."""
     return ALGORITHMS[name]
+
+
+def load_model(algo: str | type, path, **kwargs):
+    """A saved SB3 model of the config's ``algo`` (a name of :data:`ALGORITHMS` or the
+    class itself; ``kwargs`` go to SB3's ``load``).
+
+    A model trained with ``n_steps`` > 1 is saved with SB3's ``NStepReplayBuffer`` and
+    its ``n_steps`` and γ in ``replay_buffer_kwargs``; loading it, SB3 warns that
+    ``n_steps`` "is ignored because a custom replay_buffer_class was passed", which is
+    not so: the saved kwargs keep the n-step targets. That one warning is silenced here
+    so that ``--resume`` and ``--ship-checkpoint`` do not report a lost setting."""
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message=r"`n_steps=\d+` is ignored because a custom",
+                                category=UserWarning)
+        return (algorithm(algo) if isinstance(algo, str) else algo).load(path, **kwargs)

@@ -194,6 +194,8 @@ def init_from(model, cfg: dict, normalizer=None) -> dict:
     reward may differ (TQC-EA fine-tuned from TQC-HP). Returns what meta.json records."""
     import torch
 
+    from learning.algorithms import load_model
+
     cls = type(model)
     src_path = ROOT / cfg["init_from"]
     stats = src_path.with_name(("final_" if src_path.name.startswith("final") else "")
@@ -207,7 +209,7 @@ def init_from(model, cfg: dict, normalizer=None) -> dict:
         from stable_baselines3.common.vec_env import VecNormalize
 
         normalizer.obs_rms = VecNormalize.load(str(stats), normalizer.venv).obs_rms
-    src = cls.load(src_path, device="cpu")
+    src = load_model(cls, src_path, device="cpu")
     try:
         model.policy.load_state_dict(src.policy.state_dict())
     except RuntimeError as exc:
@@ -458,10 +460,10 @@ def load_or_make_model(cfg: dict, env, out: Path, resume: bool):
         return make_model(cfg, env, tensorboard_dir), 0, 0.0
     import torch
 
-    from learning.algorithms import algorithm
+    from learning.algorithms import load_model
 
     torch.set_num_threads(max(1, cfg["torch_threads"]))  # as make_model does
-    model = algorithm(cfg["algo"]).load(ckpt, env=env, device="cpu")
+    model = load_model(cfg["algo"], ckpt, env=env, device="cpu")
     model.load_replay_buffer(out / "replay_buffer.pkl")
     ckpt_info = json.loads((out / "checkpoint.json").read_text())
     start = int(ckpt_info["env_steps"])
@@ -581,9 +583,9 @@ def _progress_until(run_dir: Path, steps: int) -> str:
 def export_checkpoint(cfg: dict, run_dir: Path) -> None:
     """Export a run's latest checkpoint as if training had stopped there (meta.json +
     policy.safetensors), e.g. when the wall-time budget ends before total_env_steps."""
-    from learning.algorithms import algorithm
+    from learning.algorithms import load_model
 
-    model = algorithm(cfg["algo"]).load(run_dir / "checkpoint.zip", device="cpu")
+    model = load_model(cfg["algo"], run_dir / "checkpoint.zip", device="cpu")
     normalizer = None
     if cfg.get("normalize_observations"):
         from stable_baselines3.common.vec_env import VecNormalize

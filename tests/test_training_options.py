@@ -239,3 +239,25 @@ def test_privileged_critics_see_the_drawn_model_and_the_policy_does_not(tmp_path
     assert train.main(["--config", str(path)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "env.critic_observation" in err[0]
+
+
+def test_a_saved_n_step_model_loads_with_its_n_step_targets_and_no_warning(tmp_path):
+    """SB3 warns on load that n_steps "is ignored"; the saved buffer kwargs keep it."""
+    import warnings
+
+    from stable_baselines3.common.buffers import NStepReplayBuffer
+
+    from learning import train
+    from learning.algorithms import load_model
+    from tests.test_env import tiny_training_config
+
+    path = tmp_path / "nstep.yaml"
+    tiny_training_config(path, total_env_steps=200, learning_starts=0, checkpoint_every=100,
+                         n_steps=3)
+    out = tmp_path / "run"
+    assert train.main(["--config", str(path), "--out", str(out)]) == 0
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        model = load_model("tqc", out / "checkpoint.zip", device="cpu")
+    assert model.replay_buffer_class is NStepReplayBuffer
+    assert model.replay_buffer_kwargs["n_steps"] == 3 == model.n_steps
