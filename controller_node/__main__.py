@@ -52,7 +52,7 @@ def main(argv=None) -> int:
         from auvstack import auth, lcmio
         from auvstack.vehicle import load_vehicle
         from auvstack.workspace import Workspace
-        from controller_node.controllers import load_controller
+        from controller_node.controllers import load_controller, nominal_model_warning
         from controller_node.node import ControllerNode
 
         if args.stale_timeout <= 0:
@@ -86,6 +86,12 @@ def main(argv=None) -> int:
         signal.signal(signal.SIGINT, stop)
         policy = getattr(controller, "policy", None)  # which file flies, for a policy
         source = f" ({Path(policy.source).parent.name})" if policy is not None else ""
+        # Dead reckoning is a vehicle's navigation (the hardware launch's): there the
+        # model never equals the YAML.
+        warning = (nominal_model_warning(policy, args.controller, vehicle)
+                   if policy is not None and args.nav == "dead-reckoning" else None)
+        if warning:
+            sys.stderr.write(f"warning: {warning}\n")
         compensation = f", compensating {1e3 * delay:g} ms of delay" if delay else ""
         sys.stderr.write(f"{PROG}: {args.controller}{source} on {vehicle.name}, clock "
                          f"{args.clock}, nav {args.nav}{compensation}, prefix {args.prefix}\n")

@@ -130,6 +130,26 @@ def check_vehicle(policy: MLPPolicy, source: str, vehicle: Vehicle,
     sys.stderr.write(f"warning: {source}: {text}: flying it anyway (--allow-vehicle-mismatch)\n")
 
 
+def nominal_model_warning(policy: MLPPolicy, name: str, vehicle: Vehicle) -> str | None:
+    """The warning for flying a policy that was trained on its vehicle's nominal model
+    alone (its recorded config has ``env.domain_randomization`` off) on a real vehicle,
+    whose payload, trim, thrusters and water never equal the YAML; None for a policy
+    trained on a randomised model, or one that records no config. MOLA's ``tqc-hp`` and
+    ``tqc-ea`` settle in 86 % and 36 % of the randomised-model grid
+    (``results/robustness.md``); ``tqc-hp-robust`` and ``tqc-ea-robust`` in ≥ 99 %."""
+    env = policy.metadata.get("config", {}).get("env")
+    if not isinstance(env, dict) or env.get("domain_randomization"):
+        return None
+    robust = f"{name}-robust"
+    if robust in POLICY_NAMES and shipped_policy_path(robust, vehicle.name).exists():
+        instead = f"{robust} is trained for it"
+    else:
+        instead = "the PID settles in every robustness case"
+    return (f"{name} was trained on {vehicle.name}'s nominal model only: with a payload, a "
+            f"failed thruster, a current or a model off its YAML it may not settle "
+            f"(docs/results.md, robustness); {instead}")
+
+
 def load_controller(spec: str, vehicle: Vehicle, allow_vehicle_mismatch: bool = False
                     ) -> Controller:
     """``pid``, a name in :data:`POLICY_NAMES` (the vehicle's own shipped policy,
