@@ -126,9 +126,8 @@ def algorithm(name: str):
     return ALGORITHMS[name]
 
 
-def load_model(algo: str | type, path, **kwargs):
-    """A saved SB3 model of the config's ``algo`` (a name of :data:`ALGORITHMS` or the
-    class itself; ``kwargs`` go to SB3's ``load``).
+def load_model(algo: str, path, **kwargs):
+    """A saved SB3 model of the config's ``algo`` (``kwargs`` go to SB3's ``load``).
 
     A model trained with ``n_steps`` > 1 is saved with SB3's ``NStepReplayBuffer`` and
     its ``n_steps`` and γ in ``replay_buffer_kwargs``; loading it, SB3 warns that
@@ -140,4 +139,4 @@ def load_model(algo: str | type, path, **kwargs):
     with warnings.catch_warnings():
         warnings.filterwarnings("ignore", message=r"`n_steps=\d+` is ignored because a custom",
                                 category=UserWarning)
-        return (algorithm(algo) if isinstance(algo, str) else algo).load(path, **kwargs)
+        return algorithm(algo).load(path, **kwargs)

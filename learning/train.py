@@ -196,7 +196,6 @@ def init_from(model, cfg: dict, normalizer=None) -> dict:
 
     from learning.algorithms import load_model
 
-    cls = type(model)
     src_path = ROOT / cfg["init_from"]
     stats = src_path.with_name(("final_" if src_path.name.startswith("final") else "")
                                + NORMALIZER_FILE)
@@ -209,7 +208,7 @@ def init_from(model, cfg: dict, normalizer=None) -> dict:
         from stable_baselines3.common.vec_env import VecNormalize
 
         normalizer.obs_rms = VecNormalize.load(str(stats), normalizer.venv).obs_rms
-    src = load_model(cls, src_path, device="cpu")
+    src = load_model(cfg["algo"], src_path, device="cpu")
     try:
         model.policy.load_state_dict(src.policy.state_dict())
     except RuntimeError as exc:
