@@ -16,6 +16,7 @@ from auvstack.vehicle import Vehicle
 from controller_node import task
 from controller_node.pid import CascadedPID, load_gains, tuned_gains_path
 from controller_node.policy_export import MLPPolicy
+from controller_node.residual import ResidualBase, applied_action
 
 MODELS_DIR = Path(__file__).resolve().parent / "models"  # package data: in every install
 #: The paper's two policies, and the same two trained for model mismatch (docs/training.md).
@@ -74,25 +75,38 @@ class PolicyController:
     """A TQC (or SAC/TD3) actor on the paper's observation (controller_node.task), or on
     the ``integral`` one, whose pose-error integral this controller keeps. Like the PID's
     integrators it is reset with each new run, not by a new goal: what it holds is the
-    vehicle's bias, which the next goal of a mission shares."""
+    vehicle's bias, which the next goal of a mission shares. A residual policy
+    (:mod:`controller_node.residual`) flies on top of its base PID, built for ``vehicle``
+    from the gains the policy records."""
 
     accepts_tilted_goals = False  # trained for level goals only
 
-    def __init__(self, policy: MLPPolicy, name: str = "TQC"):
+    def __init__(self, policy: MLPPolicy, name: str = "TQC", vehicle: Vehicle | None = None):
         self.policy = policy
         self.name = name
+        self.base = None
+        if policy.residual is not None:
+            if vehicle is None:
+                raise ConfigError("a residual policy needs the vehicle its base PID "
+                                  "allocates for", source=policy.source)
+            self.base = ResidualBase(vehicle, policy.residual)
         self.reset(1)
 
     def reset(self, n: int) -> None:
         self.prev_action = np.zeros((n, task.ACT_DIM))
         self.integral = np.zeros((n, task.INTEGRAL_DIM)) \
             if self.policy.observation == "integral" else None
+        if self.base is not None:
+            self.base.reset(n)
 
     def act(self, p, q, nu, goal_p, goal_q) -> np.ndarray:
         if self.prev_action.shape[0] != np.shape(p)[0]:
             self.reset(np.shape(p)[0])
-        obs = task.observation(p, q, nu, self.prev_action, goal_p, goal_q, self.integral)
+        base = None if self.base is None else self.base.action(p, q, nu, goal_p, goal_q)
+        obs = task.observation(p, q, nu, self.prev_action, goal_p, goal_q, self.integral, base)
         a = self.policy(obs)
+        if base is not None:
+            a = applied_action(base, a, self.policy.residual.scale)
         self.prev_action = a
         if self.integral is not None:  # this step's error counts from the next step on
             self.integral = task.integrate_error(self.integral, p, q, goal_p, goal_q,
@@ -166,12 +180,12 @@ def load_controller(spec: str, vehicle: Vehicle, allow_vehicle_mismatch: bool = 
                               f"then the same with --ship)", source=str(path))
         policy = MLPPolicy.load(path)
         check_vehicle(policy, str(path), vehicle, allow_vehicle_mismatch)
-        return PolicyController(policy, spec.upper())
+        return PolicyController(policy, spec.upper(), vehicle)
     p = Path(spec)
     if p.suffix == ".safetensors":
         policy = MLPPolicy.load(p)
         check_vehicle(policy, str(p), vehicle, allow_vehicle_mismatch)
-        return PolicyController(policy, p.stem)
+        return PolicyController(policy, p.stem, vehicle)
     if p.suffix in (".yaml", ".yml"):
         return PIDController(vehicle, p)
     if p.suffix == ".zip":

@@ -77,8 +77,14 @@ class PIDGains:
 
 
 def load_gains(path: str | Path = TUNED_GAINS) -> PIDGains:
-    raw = load_yaml(path)
-    c = Checker(str(path))
+    return gains_from_dict(load_yaml(path), str(path))
+
+
+def gains_from_dict(raw, source: str) -> PIDGains:
+    """The gains of a mapping as :meth:`PIDGains.to_dict` writes it (a gains file, or a
+    residual policy's record of its base PID), checked; a ConfigError names ``source``
+    and the key."""
+    c = Checker(source)
     c.keys(raw, "", {"outer", "inner"}, {"tuning"})
     loops = {}
     for name in ("outer", "inner"):

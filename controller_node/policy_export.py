@@ -21,6 +21,7 @@ from safetensors.numpy import load_file, save_file
 
 from auvstack.errors import ConfigError
 from controller_node import task
+from controller_node.residual import ResidualSpec
 
 FORMAT = "mola-mlp-policy-v1"
 
@@ -42,7 +43,8 @@ def restamp(src: str | Path, dest: str | Path, metadata: dict) -> Path:
 
 class MLPPolicy:
     """A deterministic policy: obs (N, 20), or (N, 26) for the ``integral`` observation
-    (``controller_node.task``), -> action (N, 8) in [-1, 1], numpy only."""
+    (``controller_node.task``), each + 8 for a residual policy, -> action (N, 8) in
+    [-1, 1], numpy only. A residual policy's metadata holds its base PID (``residual``)."""
 
     def __init__(self, layers: list[tuple[np.ndarray, np.ndarray]], metadata: dict | None = None,
                  source: str = "<memory>", obs_normalization: tuple | None = None):
@@ -51,8 +53,11 @@ class MLPPolicy:
         self.source = source
         self.obs_normalization = obs_normalization  # (mean, std, clip) or None
         self.obs_dim = self.layers[0][0].shape[1]
+        self.residual = None  # a residual policy's base PID and κ (controller_node.residual)
+        if "residual" in self.metadata:
+            self.residual = ResidualSpec.from_dict(self.metadata["residual"], source)
         try:
-            self.observation = task.observation_kind(self.obs_dim)
+            self.observation = task.observation_kind(self.obs_dim, self.residual is not None)
         except ValueError as err:
             raise ConfigError(f"model expects {self.obs_dim} observations: {err}",
                               source=source) from err

@@ -110,12 +110,16 @@ def in_goal_frame(vector_ned, goal_quaternion) -> np.ndarray:
     return np.einsum("...ji,...j->...i", R_d, vector_ned)
 
 
-def observation_kind(size: int) -> str:
-    """The observation kind of a policy whose input has ``size`` entries."""
+def observation_kind(size: int, residual: bool = False) -> str:
+    """The observation kind of a policy whose input has ``size`` entries (a residual
+    policy's input ends with its base PID's ``ACT_DIM`` actions)."""
+    extra = ACT_DIM if residual else 0
     for kind, n in OBSERVATIONS.items():
-        if n == size:
+        if n + extra == size:
             return kind
-    raise ValueError(f"no observation has {size} entries; known: {OBSERVATIONS}")
+    known = {kind: n + extra for kind, n in OBSERVATIONS.items()}
+    raise ValueError(f"no {'residual ' if residual else ''}observation has {size} entries; "
+                     f"known: {known}")
 
 
 def integrate_error(integral, position, quaternion, goal_position, goal_quaternion,
@@ -133,9 +137,11 @@ def integrate_error(integral, position, quaternion, goal_position, goal_quaterni
 
 
 def observation(position, quaternion, nu, prev_action, goal_position=DEFAULT_GOAL_POSITION,
-                goal_quaternion=GOAL_QUATERNION, integral=None) -> np.ndarray:
+                goal_quaternion=GOAL_QUATERNION, integral=None, base_action=None) -> np.ndarray:
     """The 20-dim observation (module docstring), shape (N, 20), float32, in [-1, 1];
-    with ``integral`` (N, 6) (:func:`integrate_error`) the 26-dim one."""
+    with ``integral`` (N, 6) (:func:`integrate_error`) the 26-dim one; a residual
+    policy's base PID action ``base_action`` (N, 8) (:mod:`controller_node.residual`)
+    follows last."""
     e_p, e_theta = pose_error(position, quaternion, goal_position, goal_quaternion)
     e_p = in_goal_frame(e_p, goal_quaternion)
     nu = np.asarray(nu, dtype=float)
@@ -146,7 +152,8 @@ def observation(position, quaternion, nu, prev_action, goal_position=DEFAULT_GOA
             nu[..., :3] / LINEAR_SPEED_SCALE,
             nu[..., 3:] / ANGULAR_RATE_SCALE,
             np.asarray(prev_action, dtype=float),
-        ] + ([] if integral is None else [np.asarray(integral, dtype=float)]),
+        ] + ([] if integral is None else [np.asarray(integral, dtype=float)])
+        + ([] if base_action is None else [np.asarray(base_action, dtype=float)]),
         axis=-1,
     )
     return np.clip(obs, -1.0, 1.0).astype(np.float32)

@@ -105,7 +105,7 @@ def table(run: Path, starts: str = "grid", vehicle_name: str | None = None) -> s
         meta = policy.metadata or {}
         if path.name == "policy.safetensors" and (run / "meta.json").exists():
             meta = json.loads((run / "meta.json").read_text())
-        s = grid_summary(PolicyController(policy, path.stem), vehicle, power, start_rows)
+        s = grid_summary(PolicyController(policy, path.stem, vehicle), vehicle, power, start_rows)
         wall = meta.get("wall_time_s")
         rows.append(row(path.stem, meta.get("env_steps", "?"),
                         f"{wall / 60:.1f}" if wall is not None else "?", s,

@@ -204,7 +204,7 @@ def collect(env_config: EnvConfig, n_envs: int, episodes_per_env: int, seed: int
             obs[t] = batch.observe()
             pwm = controller.act(s.position, s.quaternion, s.nu, batch.goal,
                                  task.GOAL_QUATERNION)
-            expert_action[t] = task.pwm_to_action(pwm)
+            expert_action[t] = batch.expert_label(task.pwm_to_action(pwm))
             action[t] = expert_action[t] if learner is None else learner(obs[t])
             reward[t], truncated[t] = batch.step(action[t])
             next_obs[t] = batch.observe()

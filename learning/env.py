@@ -18,8 +18,18 @@ import numpy as np
 from stable_baselines3.common.vec_env import VecEnv
 
 from auvstack import CONTROL_PERIOD_S, DEFAULT_GOAL_POSITION, EPISODE_STEPS, dynamics
+from auvstack.errors import ConfigError
 from auvstack.vehicle import Vehicle, load_vehicle
 from controller_node import task
+from controller_node.pid import load_gains
+from controller_node.residual import (
+    MAX_SCALE,
+    ResidualBase,
+    ResidualSpec,
+    applied_action,
+    residual_label,
+)
+from learning import REPO_ROOT
 
 CRITIC_OBSERVATIONS = ("actor", "privileged")
 #: the critics' own entries (``privileged_observation``): mass, buoyancy and damping scale,
@@ -65,11 +75,27 @@ class EnvConfig:
     #: the asymmetric actor-critic of Pinto et al. 2018. The environment's observation is
     #: then the policy's entries followed by ``PRIVILEGED_DIM`` more.
     critic_observation: str = "actor"
+    #: ``{gains: PATH, scale: κ, twist_limit_scale: s}``: the policy flies a residual on
+    #: top of the PID with the gains file PATH (repository-relative), its ν_max × s
+    #: (default 1): a = clip(a_PID + κ a_π, −1, 1), and observes a_PID after the
+    #: ``observation``'s entries (controller_node.residual). ``None``: the policy alone.
+    residual: dict | None = None
 
     @property
     def policy_obs_dim(self) -> int:
-        """Entries of the policy's observation (the runtime's, task.OBSERVATIONS)."""
-        return task.OBSERVATIONS[self.observation]
+        """Entries of the policy's observation (the runtime's, task.OBSERVATIONS, + the
+        base PID's action for a residual policy)."""
+        return task.OBSERVATIONS[self.observation] + (task.ACT_DIM if self.residual else 0)
+
+    def residual_spec(self) -> ResidualSpec | None:
+        """The residual's base PID (ν_max scale applied) and κ, as its policy records them;
+        None without ``residual``."""
+        if self.residual is None:
+            return None
+        r = self.residual
+        gains = load_gains(REPO_ROOT / r["gains"]).with_twist_limit(
+            r.get("twist_limit_scale", 1.0))
+        return ResidualSpec(gains, float(r["scale"]))
 
     @property
     def weights(self) -> task.RewardWeights:
@@ -115,6 +141,25 @@ class EnvConfig:
                              f"{CONTROL_PERIOD_S} s, got {d!r}")
         if self.latency is not None:
             self._validate_latency()
+        if self.residual is not None:
+            self._validate_residual()
+
+    def _validate_residual(self) -> None:
+        r = self.residual
+        expected = ("must be {gains: PATH, scale: κ[, twist_limit_scale: s]}: a PID gains "
+                    f"file relative to the repository, 0 < κ <= {MAX_SCALE}, s > 0")
+        if not (isinstance(r, dict) and {"gains", "scale"} <= set(r)
+                and set(r) <= {"gains", "scale", "twist_limit_scale"}):
+            raise ValueError(f"residual {expected}, got {r!r}")
+        scale, twist = r["scale"], r.get("twist_limit_scale", 1.0)
+        if not (_is_number(scale) and 0 < scale <= MAX_SCALE and _is_number(twist)
+                and twist > 0 and isinstance(r["gains"], str)
+                and (REPO_ROOT / r["gains"]).is_file()):
+            raise ValueError(f"residual {expected}, got {r!r}")
+        try:
+            load_gains(REPO_ROOT / r["gains"])
+        except ConfigError as err:
+            raise ValueError(f"residual.gains: {err}") from None
 
     def _validate_latency(self) -> None:
         lat = self.latency
@@ -205,6 +250,9 @@ class AUVBatch:
         self.steps = np.zeros(n, dtype=int)
         self.episode_return = np.zeros(n)
         self.episode_delay = np.zeros(n)  # s, with ``latency``: this episode's steady part
+        spec = config.residual_spec()
+        self.base = None if spec is None else ResidualBase(self.vehicle, spec, n)
+        self.base_action = None if spec is None else np.zeros((n, task.ACT_DIM))
         self.model_entries = self._model_entries()
 
     def reset_indices(self, idx: np.ndarray) -> None:
@@ -227,6 +275,11 @@ class AUVBatch:
         if self.config.latency is not None:  # drawn only when asked: the stream stays
             low, high = self.config.latency["delay_s"]
             self.episode_delay[idx] = self.rng.uniform(low, high, len(idx))
+        if self.base is not None:  # the base PID starts the episode afresh
+            s = self.state
+            self.base_action[idx] = self.base.restart_rows(
+                idx, s.position[idx], s.quaternion[idx], s.nu[idx], self.goal,
+                task.GOAL_QUATERNION)
         self.model_entries = self._model_entries()
 
     def _model_entries(self) -> np.ndarray | None:
@@ -240,7 +293,7 @@ class AUVBatch:
     def observe(self) -> np.ndarray:
         s = self.state
         obs = task.observation(s.position, s.quaternion, s.nu, self.prev_action, self.goal,
-                               task.GOAL_QUATERNION, self.integral)
+                               task.GOAL_QUATERNION, self.integral, self.base_action)
         if self.model_entries is not None:
             obs = np.concatenate([obs, self.model_entries], axis=-1)
         return obs
@@ -253,8 +306,17 @@ class AUVBatch:
         low, high = self.config.actuation_delay_s
         return self.rng.uniform(low, high, self.n) if high > 0 else None
 
+    def expert_label(self, action: np.ndarray) -> np.ndarray:
+        """A demonstrator's command ``action`` (N, 8) as the policy's output: itself, or
+        for a residual policy the residual that flies it on top of this step's base PID."""
+        if self.base is None:
+            return action
+        return residual_label(action, self.base_action, self.base.spec.scale)
+
     def step(self, action: np.ndarray):
         action = np.clip(np.asarray(action, dtype=float).reshape(self.n, task.ACT_DIM), -1, 1)
+        if self.base is not None:  # what the thrusters fly: the PID's command + κ a_π
+            action = applied_action(self.base_action, action, self.base.spec.scale)
         if self.integral is not None:  # the error of the state the action was chosen in
             s = self.state
             self.integral = task.integrate_error(self.integral, s.position, s.quaternion,
@@ -272,6 +334,10 @@ class AUVBatch:
         r = task.reward(e_p, e_theta, action, self.prev_action, self.weights,
                         self.config.reward_scale)
         self.prev_action = action
+        if self.base is not None:  # the base PID's command for the next step
+            s = self.state
+            self.base_action = self.base.action(s.position, s.quaternion, s.nu, self.goal,
+                                                task.GOAL_QUATERNION)
         self.steps += 1
         self.episode_return += r
         truncated = self.steps >= self.config.episode_steps

@@ -185,7 +185,7 @@ def evaluate_policy(policy_path: Path, protocol: str, vehicle_name: str = "mola"
 
         return group_metrics(str(policy_path), vehicle)
     power = PowerModel(vehicle.supply_voltage)
-    controller = PolicyController(MLPPolicy.load(policy_path))
+    controller = PolicyController(MLPPolicy.load(policy_path), vehicle=vehicle)
     if protocol == "grid":
         m = evaluate(rollout(controller, vehicle_grid(vehicle), vehicle), power)
     else:

@@ -55,7 +55,7 @@ _OPTIONAL = {"top_quantiles_to_drop_per_net", "n_quantiles", "n_critics", "ent_c
              "normalize_observations", "demonstrations", "n_steps", "target_entropy"}
 _ENV_KEYS = {"reward", "reward_scale", "start_distribution", "domain_randomization", "vehicle",
              "actuation_delay_s", "latency", "observation", "randomization",
-             "critic_observation", "reward_weights"}
+             "critic_observation", "reward_weights", "residual"}
 
 
 def merged(base: dict, override: dict) -> dict:
@@ -396,8 +396,8 @@ class ProgressCSV(BaseCallback):
         # A weights-only snapshot per checkpoint: the learning curve on the 729 grid
         # (wall time to beat the PID) is measured from these.
         export(self.model, snapshot_file(out, steps),
-               {"name": self.cfg["name"], "env_steps": steps, "wall_time_s": wall_s},
-               self.normalizer)
+               {"name": self.cfg["name"], "env_steps": steps, "wall_time_s": wall_s,
+                **policy_record(self.cfg)}, self.normalizer)
 
     def _on_training_end(self) -> None:
         self.file.close()
@@ -562,6 +562,13 @@ def _stopped_run_meta(cfg: dict, run_dir: Path, steps: int, gradient_steps: int,
                     commit, extra)
 
 
+def policy_record(cfg: dict) -> dict:
+    """What every exported actor of a run needs to fly beside its weights: a residual
+    policy's base PID and κ (``controller_node.residual``), or nothing."""
+    spec = EnvConfig(**cfg["env"]).residual_spec()
+    return {} if spec is None else {"residual": spec.to_dict()}
+
+
 def run_meta(cfg: dict, config: dict, steps: int, gradient_steps: int, wall_s: float,
              commit: str, extra: dict) -> dict:
     """What a run's meta.json and its exported policy record (one place for both the
@@ -569,7 +576,7 @@ def run_meta(cfg: dict, config: dict, steps: int, gradient_steps: int, wall_s: f
     return {"name": cfg["name"], "algo": cfg["algo"], "config": config, "seed": cfg["seed"],
             "vehicle": trained_vehicle(cfg), "env_steps": steps,
             "gradient_steps": gradient_steps, "wall_time_s": round(wall_s, 1),
-            "git_commit": commit, **extra}
+            "git_commit": commit, **policy_record(cfg), **extra}
 
 
 def _progress_until(run_dir: Path, steps: int) -> str:

@@ -1,0 +1,167 @@
+"""Residual policies (controller_node.residual): the policy's correction on top of a PID,
+the same in the training environment, the export and the vehicle runtime."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from conftest import run_cli
+
+from auvstack.errors import ConfigError
+from auvstack.vehicle import load_vehicle
+from controller_node import task
+from controller_node.controllers import PIDController, PolicyController, load_controller
+from controller_node.pid import load_gains
+from controller_node.policy_export import MLPPolicy
+from controller_node.residual import ResidualSpec
+from learning.env import AUVBatch, EnvConfig
+
+GAINS = "learning/config/pid_demo_hp_robust.yaml"
+
+
+def residual_env(n: int, scale: float = 0.5, twist: float = 1.0, seed: int = 3) -> AUVBatch:
+    return AUVBatch(n, EnvConfig(observation="integral", start_distribution="paper",
+                                 residual={"gains": GAINS, "scale": scale,
+                                           "twist_limit_scale": twist}), seed=seed)
+
+
+def random_policy(n_inputs: int, spec: ResidualSpec, seed: int = 0) -> MLPPolicy:
+    rng = np.random.default_rng(seed)
+    return MLPPolicy([(rng.normal(0, 0.3, (32, n_inputs)), np.zeros(32)),
+                      (rng.normal(0, 0.3, (8, 32)), np.zeros(8))],
+                     {"residual": spec.to_dict()})
+
+
+def test_a_zero_residual_flies_the_base_pid_exactly_through_resets():
+    """a_π = 0: the env's thrusters fly the base PID's command (ν_max scale applied), its
+    integrators restarted with each episode, as a fresh PID flying that episode would."""
+    batch = residual_env(4, twist=0.7)
+    batch.reset_indices(np.arange(4))
+    pid = PIDController(batch.vehicle, GAINS)
+    pid.pid.gains = load_gains(GAINS).with_twist_limit(0.7)
+    pid.reset(4)
+    for k in range(120):
+        if k == 60:  # envs 1 and 3 start a new episode, the others fly on
+            batch.reset_indices(np.array([1, 3]))
+            fresh = PIDController(batch.vehicle, GAINS)
+            fresh.pid.gains = pid.pid.gains
+            for name in ("int_outer", "int_inner", "prev_nu"):
+                getattr(pid.pid, name)[[1, 3]] = 0.0
+        s = batch.state
+        expected = task.pwm_to_action(pid.act(s.position, s.quaternion, s.nu, batch.goal,
+                                              task.GOAL_QUATERNION))
+        obs = batch.observe()
+        np.testing.assert_allclose(obs[:, -task.ACT_DIM:], expected, atol=1e-6)
+        np.testing.assert_array_equal(batch.base_action, expected)
+        batch.step(np.zeros((4, task.ACT_DIM)))
+        np.testing.assert_array_equal(batch.prev_action, expected)
+
+
+def test_the_env_flies_the_clipped_sum_and_labels_a_demonstrator_in_residual_terms():
+    batch = residual_env(3, scale=0.5)
+    batch.reset_indices(np.arange(3))
+    base = batch.base_action.copy()
+    residual = np.array([[1.0] * 8, [-1.0] * 8, [0.2] * 8])
+    batch.step(residual)
+    np.testing.assert_allclose(batch.prev_action, np.clip(base + 0.5 * residual, -1, 1))
+    target = np.clip(batch.base_action + 0.1, -1, 1)
+    np.testing.assert_allclose(batch.base_action + 0.5 * batch.expert_label(target), target,
+                               atol=1e-12)
+
+
+def test_the_runtime_controller_flies_a_residual_policy_as_the_env_does():
+    """PolicyController rebuilds the base PID from the policy's record and takes the env's
+    observations step for step; the PWM is the env's applied action."""
+    batch = residual_env(5, scale=0.4)
+    batch.reset_indices(np.arange(5))
+    policy = random_policy(batch.config.policy_obs_dim, batch.config.residual_spec())
+    assert policy.observation == "integral" and policy.residual.scale == 0.4
+    controller = PolicyController(policy, vehicle=batch.vehicle)
+    controller.reset(5)
+    for _ in range(50):
+        s = batch.state
+        obs = batch.observe()
+        pwm = controller.act(s.position, s.quaternion, s.nu, batch.goal, task.GOAL_QUATERNION)
+        batch.step(policy(obs))
+        np.testing.assert_allclose(pwm, task.action_to_pwm(batch.prev_action), atol=1e-9)
+
+
+def test_a_residual_policy_file_carries_its_base_pid_and_refuses_a_broken_record(tmp_path):
+    from safetensors.numpy import save_file
+
+    from controller_node.policy_export import FORMAT
+
+    spec = EnvConfig(residual={"gains": GAINS, "scale": 0.5}).residual_spec()
+    policy = random_policy(task.OBSERVATIONS["paper"] + task.ACT_DIM, spec)
+
+    def write(meta: dict, name: str):
+        tensors = {}
+        for i, (w, b) in enumerate(policy.layers):
+            tensors[f"layers.{i}.weight"], tensors[f"layers.{i}.bias"] = w, b
+        path = tmp_path / name
+        save_file(tensors, str(path), metadata={"format": FORMAT,
+                                                "metadata": json.dumps(meta)})
+        return path
+
+    good = write(policy.metadata, "good.safetensors")
+    controller = load_controller(str(good), load_vehicle("mola"))
+    assert controller.base.spec.to_dict() == spec.to_dict()
+    assert controller.policy.observation == "paper"
+    broken = json.loads(json.dumps(policy.metadata))
+    broken["residual"]["gains"]["inner"]["kp"] = [1.0, 2.0]
+    with pytest.raises(ConfigError, match=r"bad\.safetensors.*inner\.kp"):
+        MLPPolicy.load(write(broken, "bad.safetensors"))
+    with pytest.raises(ConfigError, match="no residual observation has 20 entries"):
+        MLPPolicy([(np.zeros((8, 20)), np.zeros(8))], {"residual": spec.to_dict()})
+    with pytest.raises(ConfigError, match="needs the vehicle"):
+        PolicyController(policy)
+
+
+@pytest.mark.parametrize("override,needle", [
+    ("env.residual={gains: learning/config/none.yaml, scale: 0.5}", "env.residual"),
+    ("env.residual={gains: learning/config/pid_demo_hp.yaml, scale: 3}", "env.residual"),
+    ("env.residual={gains: learning/config/pid_demo_hp.yaml}", "env.residual"),
+    ("env.residual={gains: learning/config/train_tqc_hp.yaml, scale: 0.5}", "env.residual"),
+])
+def test_a_bad_residual_option_exits_2_with_one_line(override, needle):
+    r = run_cli("-m", "learning.train", "--config", "learning/config/train_tqc_hp.yaml",
+                "--set", override)
+    lines = r.stderr.strip().splitlines()
+    assert r.returncode == 2 and len(lines) == 1, r.stderr
+    assert needle in lines[0]
+
+
+def test_a_residual_training_run_exports_a_policy_the_runtime_flies(tmp_path):
+    """A seconds-long residual run seeded with its PID's flights: its export and its
+    snapshots record the base PID, and the runtime flies the trained actor's a_π on top
+    of that PID, as the environment does."""
+    from learning import train
+    from learning.algorithms import load_model
+    from tests.test_env import tiny_training_config
+
+    path = tmp_path / "r.yaml"
+    demos = train.load_config("learning/config/train_tqc_hp_residual.yaml")["demonstrations"]
+    tiny_training_config(path, learning_starts=0, total_env_steps=400, checkpoint_every=200,
+                         demonstrations={**demos, "episodes_per_env": 1, "bc_steps": 300,
+                                         "actor_frozen_env_steps": 200},
+                         env={"reward": "tqc-hp", "reward_scale": 0.1,
+                              "residual": {"gains": GAINS, "scale": 0.5}})
+    cfg = train.load_config(str(path))
+    out = train.train(cfg, tmp_path / "run")
+    meta = json.loads((out / "meta.json").read_text())
+    assert meta["residual"] == EnvConfig(**cfg["env"]).residual_spec().to_dict()
+    snapshots = sorted((out / "snapshots").glob("*.safetensors"))
+    assert snapshots and MLPPolicy.load(snapshots[0]).residual is not None
+    controller = load_controller(str(out / "policy.safetensors"), load_vehicle("mola"))
+    model = load_model("tqc", out / "final_model.zip", device="cpu")
+    batch = AUVBatch(4, EnvConfig(**cfg["env"]), seed=9)
+    batch.reset_indices(np.arange(4))
+    controller.reset(4)
+    for _ in range(20):
+        s = batch.state
+        pwm = controller.act(s.position, s.quaternion, s.nu, batch.goal, task.GOAL_QUATERNION)
+        residual, _ = model.predict(batch.observe(), deterministic=True)
+        batch.step(residual)
+        np.testing.assert_allclose(pwm, task.action_to_pwm(batch.prev_action), atol=1e-3)
