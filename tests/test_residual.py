@@ -142,7 +142,7 @@ def test_a_residual_training_run_exports_a_policy_the_runtime_flies(tmp_path):
     from tests.test_env import tiny_training_config
 
     path = tmp_path / "r.yaml"
-    demos = train.load_config("learning/config/train_tqc_hp_residual.yaml")["demonstrations"]
+    demos = train.load_config("learning/config/train_tqc_hp_robust.yaml")["demonstrations"]
     tiny_training_config(path, learning_starts=0, total_env_steps=400, checkpoint_every=200,
                          demonstrations={**demos, "episodes_per_env": 1, "bc_steps": 300,
                                          "actor_frozen_env_steps": 200},

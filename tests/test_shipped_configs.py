@@ -60,8 +60,10 @@ def test_gains_file_loads(path):
 # A shipped recipe that spells out the ablation row it came from, by its shipped name.
 SHIPPED_ROWS = [("learning/config/train_tqc_hp.yaml", "tqc-hp",
                  "results/ablation/seeded_stiff_d24_sat_pi400_hp.yaml"),
+                ("learning/config/train_tqc_hp_robust.yaml", "tqc-hp-robust",
+                 "results/ablation/residual_hp.yaml"),
                 ("learning/config/train_tqc_ea_robust.yaml", "tqc-ea-robust",
-                 "results/ablation/robust_stiff_demo_ft_063_ea.yaml")]
+                 "results/ablation/residual_ea.yaml")]
 
 
 @pytest.mark.parametrize(("recipe", "name", "row"), SHIPPED_ROWS, ids=lambda v: str(v))

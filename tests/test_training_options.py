@@ -218,7 +218,7 @@ def test_privileged_critics_see_the_drawn_model_and_the_policy_does_not(tmp_path
                                       nominal.episode_delay).any()
 
     path = tmp_path / "p.yaml"
-    robust_env = train.load_config("learning/config/train_tqc_hp_robust.yaml")["env"]
+    robust_env = train.load_config("results/ablation/robust_steady_delay_hp.yaml")["env"]
     tiny_training_config(path, net_arch={"pi": [24, 12], "qf": [16, 16]},
                          env={**robust_env, "critic_observation": "privileged"})
     cfg = train.load_config(str(path))

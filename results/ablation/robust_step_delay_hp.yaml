@@ -1,6 +1,6 @@
-# train_tqc_hp_robust.yaml with the delay drawn anew every step, U(0, 50) ms, instead of a
+# robust_steady_delay_hp.yaml with the delay drawn anew every step, U(0, 50) ms, instead of a
 # steady delay per episode with jitter (sweeps/robust_step_delay_hp.yaml).
-base: learning/config/train_tqc_hp_robust.yaml
+base: results/ablation/robust_steady_delay_hp.yaml
 name: robust-step-delay-hp
 env:
   latency: null

@@ -6,11 +6,11 @@ demonstrations:
   actor_frozen_env_steps: 40000
   actor_learning_rate_scale: 0.1
   bc_log_std: -2.0
-  bc_saturation_weight: 1.0
-  bc_steps: 4000
-  bc_weight: 20.0
+  bc_saturation_weight: 0.0
+  bc_steps: 2000
+  bc_weight: 5.0
   bc_weight_until_env_steps: 3000000
-  dagger_iterations: 24
+  dagger_iterations: 0
   demonstrator_gains: learning/config/pid_demo_hp_robust.yaml
   episodes_per_env: 2
 ent_coef: auto_0.01
@@ -29,6 +29,9 @@ env:
     failed_thruster: 0.2
     mass: 0.15
     thrust: 0.15
+  residual:
+    gains: learning/config/pid_demo_hp_robust.yaml
+    scale: 0.5
   reward: tqc-hp
   reward_scale: 0.1
   start_distribution: wide
@@ -38,7 +41,7 @@ learning_rate: 0.0003
 learning_rate_final: 0.0001
 learning_starts: 0
 log_every: 10000
-max_wall_time_s: 3600
+max_wall_time_s: 2400
 n_critics: 2
 n_envs: 16
 n_quantiles: 25

@@ -1,10 +1,12 @@
 # TQC-HP as a residual on its demonstrator PID (controller_node/residual.py): the robust
-# TQC-HP recipe (randomised vehicle, steady delay, integral observation), with the policy
-# flying a = clip(a_PID + 0.5 a_π, -1, 1) on top of the delay-tolerant attitude-stiff PID
-# instead of a clone of it. At a_π = 0 it is that PID (z 0.278 m, θ 0.232 rad, t_s 6.00 s
-# on the grid), so nothing is lost to cloning (docs/training.md, "Residual policies").
-base: learning/config/train_tqc_hp_robust.yaml
-name: tqc-hp-residual
+# TQC-HP recipe of robust_steady_delay_hp.yaml (randomised vehicle, steady delay, integral
+# observation), the policy flying a = clip(a_PID + 0.5 a_π, -1, 1) on top of the
+# delay-tolerant attitude-stiff PID instead of a clone of it (= the shipped
+# learning/config/train_tqc_hp_robust.yaml; sweeps/residual_tqc_hp.yaml, seeds 1-3). At
+# a_π = 0 it is that PID (z 0.278 m, θ 0.232 rad, t_s 6.00 s on the grid), so nothing is
+# lost to cloning (docs/training.md, "Residual policies").
+base: results/ablation/robust_steady_delay_hp.yaml
+name: residual-hp
 max_wall_time_s: 2400      # 40 min, seeding included
 demonstrations:
   # The PID's own flights label a_π = 0 everywhere: they seed the replay buffer, and

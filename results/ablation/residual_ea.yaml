@@ -1,9 +1,10 @@
 # TQC-EA as a residual on the delay-tolerant attitude-stiff PID at 0.7 ν_max (98.8 W,
 # -27 % against the tuned PID on the grid; controller_node/residual.py): the robust TQC-EA
-# recipe, flying a = clip(a_PID + 0.5 a_π, -1, 1) instead of a clone of that PID
-# (docs/training.md, "Residual policies").
-base: learning/config/train_tqc_ea_robust.yaml
-name: tqc-ea-residual
+# recipe of robust_stiff_demo_ft_063_ea.yaml, flying a = clip(a_PID + 0.5 a_π, -1, 1)
+# instead of a clone of that PID (docs/training.md, "Residual policies"; = the shipped
+# learning/config/train_tqc_ea_robust.yaml; sweeps/residual_tqc_ea.yaml, seeds 1-3).
+base: results/ablation/robust_stiff_demo_ft_063_ea.yaml
+name: residual-ea
 max_wall_time_s: 2400      # 40 min, seeding included
 demonstrations:
   episodes_per_env: 2
