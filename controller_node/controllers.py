@@ -19,7 +19,8 @@ from controller_node.policy_export import MLPPolicy
 from controller_node.residual import ResidualBase, applied_action
 
 MODELS_DIR = Path(__file__).resolve().parent / "models"  # package data: in every install
-#: The paper's two policies, and the same two trained for model mismatch (docs/training.md).
+#: The paper's two policies, and two trained for model mismatch as residuals on a PID
+#: (docs/training.md, "Residual policies").
 POLICY_NAMES = ("tqc-hp", "tqc-ea", "tqc-hp-robust", "tqc-ea-robust")
 
 
