@@ -7,7 +7,6 @@ import json
 
 import numpy as np
 import pytest
-from conftest import run_cli
 
 from auvstack.errors import ConfigError
 from auvstack.vehicle import load_vehicle
@@ -117,20 +116,6 @@ def test_a_residual_policy_file_carries_its_base_pid_and_refuses_a_broken_record
         MLPPolicy([(np.zeros((8, 20)), np.zeros(8))], {"residual": spec.to_dict()})
     with pytest.raises(ConfigError, match="needs the vehicle"):
         PolicyController(policy)
-
-
-@pytest.mark.parametrize("override,needle", [
-    ("env.residual={gains: learning/config/none.yaml, scale: 0.5}", "env.residual"),
-    ("env.residual={gains: learning/config/pid_demo_hp.yaml, scale: 3}", "env.residual"),
-    ("env.residual={gains: learning/config/pid_demo_hp.yaml}", "env.residual"),
-    ("env.residual={gains: learning/config/train_tqc_hp.yaml, scale: 0.5}", "env.residual"),
-])
-def test_a_bad_residual_option_exits_2_with_one_line(override, needle):
-    r = run_cli("-m", "learning.train", "--config", "learning/config/train_tqc_hp.yaml",
-                "--set", override)
-    lines = r.stderr.strip().splitlines()
-    assert r.returncode == 2 and len(lines) == 1, r.stderr
-    assert needle in lines[0]
 
 
 def test_a_residual_training_run_exports_a_policy_the_runtime_flies(tmp_path):

@@ -30,6 +30,10 @@ from learning.env import AUVBatch, EnvConfig
     ("env.reward_weights=[-4, -4, -3]", "env.reward_weights"),
     ("env.reward_weights=[-4, -4, 3, -1.8, -1, 0]", "env.reward_weights"),
     ("env.reward_weights=fast", "env.reward_weights"),
+    ("env.residual={gains: learning/config/none.yaml, scale: 0.5}", "env.residual"),
+    ("env.residual={gains: learning/config/pid_demo_hp.yaml, scale: 3}", "env.residual"),
+    ("env.residual={gains: learning/config/pid_demo_hp.yaml}", "env.residual"),
+    ("env.residual={gains: learning/config/train_tqc_hp.yaml, scale: 0.5}", "env.residual"),
 ])
 def test_a_bad_training_option_exits_2_with_one_line(override, needle):
     r = run_cli("-m", "learning.train", "--config", "learning/config/train_tqc_hp.yaml",
