@@ -31,7 +31,8 @@ def _finite(values, what: str) -> np.ndarray:
 
 def _unit_quaternion(q, what: str) -> np.ndarray:
     q = _finite(q, what)
-    norm = float(np.linalg.norm(q))
+    with np.errstate(over="ignore"):  # a finite 1e300 entry: norm inf, refused below, quietly
+        norm = float(np.linalg.norm(q))
     if abs(norm - 1.0) > QUATERNION_NORM_TOLERANCE:
         raise BadMessage(f"{what} is not a unit quaternion (norm {norm:.6g})")
     return q / norm

@@ -126,6 +126,7 @@ def test_any_bytes_are_decoded_and_validated_or_rejected(idx, data):
         pass
 
 
+@pytest.mark.filterwarnings("error")  # a huge entry is refused, not logged as an overflow
 @settings(max_examples=200, deadline=None)
 @given(st.lists(st.floats(allow_nan=True, allow_infinity=True), min_size=4, max_size=4),
        st.lists(st.floats(allow_nan=True, allow_infinity=True), min_size=3, max_size=3))
