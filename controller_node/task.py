@@ -170,6 +170,31 @@ def reward(e_p: np.ndarray, e_theta: np.ndarray, action: np.ndarray, prev_action
     return scale * (r1 + r2 + r3 + r4)
 
 
+#: 'paper': eq. 5 as written. 'metric': eq. 5 in the units Table II scores (reward_metric).
+REWARD_FORMS = ("paper", "metric")
+
+
+def reward_metric(e_p: np.ndarray, e_theta: np.ndarray, action: np.ndarray,
+                  prev_action: np.ndarray, weights: RewardWeights, power_fraction: np.ndarray,
+                  scale: float = 1.0) -> np.ndarray:
+    """Eq. 5 in the units of Table II, batched, times ``scale``::
+
+        r = α1 e_x² + α2 e_y² + α3 e_z² + α4 ‖e_θ‖² + α5 Σ|a_t − a_{t−1}| + α6 Σ_i P_i / P_full
+
+    The position and attitude terms are squared (m², rad²), so an episode's return adds
+    up its error's mean square, which Table II's RMSE is the root of; the energy term is
+    the thrusters' electrical power (the power model's, ``power_fraction`` = Σ_i P_i /
+    P_full, P_full one T200's power at full forward thrust) instead of eq. 5e's Σ|a|,
+    so it grows as the average power does (convex in the command). The smoothness term
+    is eq. 5d's."""
+    a1, a2, a3, a4, a5, a6 = weights.alpha
+    r1 = a1 * e_p[..., 0] ** 2 + a2 * e_p[..., 1] ** 2 + a3 * e_p[..., 2] ** 2
+    r2 = a4 * np.sum(e_theta ** 2, axis=-1)
+    r3 = a5 * np.sum(np.abs(action - prev_action), axis=-1)
+    r4 = a6 * power_fraction
+    return scale * (r1 + r2 + r3 + r4)
+
+
 # --- start distributions -------------------------------------------------------------
 
 

@@ -19,6 +19,7 @@ from stable_baselines3.common.vec_env import VecEnv
 
 from auvstack import CONTROL_PERIOD_S, DEFAULT_GOAL_POSITION, EPISODE_STEPS, dynamics
 from auvstack.errors import ConfigError
+from auvstack.t200 import PWM_MAX
 from auvstack.vehicle import Vehicle, load_vehicle
 from controller_node import task
 from controller_node.pid import load_gains
@@ -30,6 +31,7 @@ from controller_node.residual import (
     residual_label,
 )
 from learning import REPO_ROOT
+from power_monitor.model import PowerModel
 
 CRITIC_OBSERVATIONS = ("actor", "privileged")
 #: the critics' own entries (``privileged_observation``): mass, buoyancy and damping scale,
@@ -51,6 +53,9 @@ class EnvConfig:
     #: (e.g. z weighted as x and y); ``None``: Table I's.
     reward_weights: tuple | None = None
     reward_scale: float = 1.0
+    #: 'paper' (eq. 5) or 'metric' (eq. 5 in Table II's units: squared errors, the
+    #: thrusters' watts; task.reward_metric); the α are ``reward_weights`` or Table I's.
+    reward_form: str = "paper"
     start_distribution: str = "wide"  # 'paper' or 'wide' (task.START_DISTRIBUTIONS)
     episode_steps: int = EPISODE_STEPS
     domain_randomization: bool = False
@@ -113,6 +118,9 @@ class EnvConfig:
     def validate(self) -> None:
         if self.reward not in task.REWARDS:
             raise ValueError(f"reward '{self.reward}' unknown; choose {list(task.REWARDS)}")
+        if self.reward_form not in task.REWARD_FORMS:
+            raise ValueError(f"reward_form '{self.reward_form}' unknown; choose "
+                             f"{list(task.REWARD_FORMS)}")
         if self.reward_weights is not None:  # RewardWeights checks its six numbers <= 0
             task.RewardWeights(self.reward_weights)
         if self.start_distribution not in task.START_DISTRIBUTIONS:
@@ -239,6 +247,12 @@ class AUVBatch:
         self.params = dynamics.make_params(self.vehicle, n)
         self.nominal_params = dynamics.make_params(self.vehicle, 1)
         self.weights = config.weights
+        #: with ``reward_form: metric``: the power model the evaluation scores with, and one
+        #: thruster's watts at full forward thrust
+        self.power = None
+        if config.reward_form == "metric":
+            self.power = PowerModel(self.vehicle.supply_voltage)
+            self.full_power_w = float(self.power.watts(np.array([PWM_MAX]))[0])
         self.sampler = task.START_DISTRIBUTIONS[config.start_distribution]
         self.rng = np.random.default_rng(seed)
         self.goal = np.asarray(config.goal, dtype=float)
@@ -331,8 +345,14 @@ class AUVBatch:
             self.state = dynamics.step(self.state, task.action_to_pwm(action), self.params)
         e_p, e_theta = task.pose_error(self.state.position, self.state.quaternion, self.goal,
                                        task.GOAL_QUATERNION)
-        r = task.reward(e_p, e_theta, action, self.prev_action, self.weights,
-                        self.config.reward_scale)
+        if self.power is None:
+            r = task.reward(e_p, e_theta, action, self.prev_action, self.weights,
+                            self.config.reward_scale)
+        else:
+            fraction = self.power.watts(task.action_to_pwm(action)).sum(axis=-1) \
+                / self.full_power_w
+            r = task.reward_metric(e_p, e_theta, action, self.prev_action, self.weights,
+                                   fraction, self.config.reward_scale)
         self.prev_action = action
         if self.base is not None:  # the base PID's command for the next step
             s = self.state

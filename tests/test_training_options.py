@@ -10,6 +10,7 @@ from conftest import run_cli
 from auvstack import dynamics
 from controller_node import task
 from learning.env import AUVBatch, EnvConfig
+from power_monitor.model import PowerModel
 
 
 @pytest.mark.parametrize("override,needle", [
@@ -30,6 +31,7 @@ from learning.env import AUVBatch, EnvConfig
     ("env.reward_weights=[-4, -4, -3]", "env.reward_weights"),
     ("env.reward_weights=[-4, -4, 3, -1.8, -1, 0]", "env.reward_weights"),
     ("env.reward_weights=fast", "env.reward_weights"),
+    ("env.reward_form=squared", "env.reward_form"),
     ("env.residual={gains: learning/config/none.yaml, scale: 0.5}", "env.residual"),
     ("env.residual={gains: learning/config/pid_demo_hp.yaml, scale: 3}", "env.residual"),
     ("env.residual={gains: learning/config/pid_demo_hp.yaml}", "env.residual"),
@@ -58,6 +60,31 @@ def test_reward_weights_replace_table_one_s_and_only_them():
                              task.GOAL_QUATERNION)
     # Only α3 differs (-4 against Table I's -3): the difference is -0.1·|e_z|.
     np.testing.assert_allclose(rewards[1] - rewards[0], -0.1 * np.abs(e_p[:, 2]), atol=1e-6)
+
+
+def test_the_metric_reward_form_scores_squared_errors_and_the_power_models_watts():
+    """env.reward_form=metric: each term in Table II's units, on the state and command of
+    the step: α1 alone gives -e_x² (m²), α4 alone -‖e_θ‖² (rad²), α6 alone the
+    thrusters' watts (the evaluation's power model) over one T200's at full thrust."""
+    action = np.linspace(-0.9, 0.9, 8 * task.ACT_DIM).reshape(8, task.ACT_DIM)
+    one_term = {0: (-1.0, 0, 0, 0, 0, 0), 3: (0, 0, 0, -1.0, 0, 0), 5: (0, 0, 0, 0, 0, -1.0)}
+    power = PowerModel(16.0)
+    for term, weights in one_term.items():
+        batch = AUVBatch(8, EnvConfig(reward_form="metric", reward_weights=weights), seed=2)
+        batch.reset_indices(np.arange(8))
+        r, _ = batch.step(action)
+        e_p, e_theta = task.pose_error(batch.state.position, batch.state.quaternion,
+                                       batch.goal, task.GOAL_QUATERNION)
+        watts = power.watts(task.action_to_pwm(action)).sum(axis=-1)
+        expected = {0: e_p[:, 0] ** 2, 3: np.sum(e_theta ** 2, axis=-1),
+                    5: watts / power.watts(np.array([1900.0]))[0]}[term]
+        np.testing.assert_allclose(r, -expected, rtol=1e-5, atol=1e-7)
+    # convex in the command, as the watts are: twice the command costs more than twice
+    double = AUVBatch(8, EnvConfig(reward_form="metric", reward_weights=one_term[5]), seed=2)
+    double.reset_indices(np.arange(8))
+    r2, _ = double.step(np.clip(2 * action, -1, 1))
+    unclipped = np.abs(action).max(axis=1) < 0.5
+    assert unclipped.sum() == 4 and np.all(r2[unclipped] < 2 * r[unclipped])
 
 
 def test_latency_and_a_per_step_delay_together_exit_2_naming_latency():
