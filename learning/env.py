@@ -336,21 +336,21 @@ class AUVBatch:
             self.integral = task.integrate_error(self.integral, s.position, s.quaternion,
                                                  self.goal, task.GOAL_QUATERNION,
                                                  CONTROL_PERIOD_S)
+        pwm = task.action_to_pwm(action)
         delay = self._delay()
         if delay is not None:
-            self.state = dynamics.step(self.state, task.action_to_pwm(action), self.params,
+            self.state = dynamics.step(self.state, pwm, self.params,
                                        pwm_before=task.action_to_pwm(self.prev_action),
                                        delay_s=delay)
         else:
-            self.state = dynamics.step(self.state, task.action_to_pwm(action), self.params)
+            self.state = dynamics.step(self.state, pwm, self.params)
         e_p, e_theta = task.pose_error(self.state.position, self.state.quaternion, self.goal,
                                        task.GOAL_QUATERNION)
         if self.power is None:
             r = task.reward(e_p, e_theta, action, self.prev_action, self.weights,
                             self.config.reward_scale)
         else:
-            fraction = self.power.watts(task.action_to_pwm(action)).sum(axis=-1) \
-                / self.full_power_w
+            fraction = self.power.watts(pwm).sum(axis=-1) / self.full_power_w
             r = task.reward_metric(e_p, e_theta, action, self.prev_action, self.weights,
                                    fraction, self.config.reward_scale)
         self.prev_action = action
