@@ -82,6 +82,7 @@ BENCH_POLICIES ?= tqc-hp tqc-ea
 bench-controller: $(STAMP)
 	$(RUN) $(PY) bench/bench_controller.py pid $(BENCH_POLICIES)
 	$(RUN) $(PY) bench/bench_controller.py pid tqc-hp --compensate-delay 0.045
+	$(RUN) $(PY) bench/bench_controller.py pid --allocation min-power
 
 bench-auth: $(STAMP)
 	$(PY) bench/bench_auth.py

@@ -272,6 +272,10 @@ def add_stack_arguments(parser) -> None:
     parser.add_argument("--compensate-delay", type=float, default=0.0, metavar="SECONDS",
                         help="the controller predicts the state this far ahead, the measured "
                              "sensors-to-thrusters latency (0-0.05; default 0: off)")
+    parser.add_argument("--allocation", choices=["least-squares", "min-power"],
+                        default="least-squares",
+                        help="the PID's thrust allocation (default least-squares; min-power: "
+                             "the same wrench on the fewest watts)")
     add_auth_argument(parser)
 
 
@@ -280,7 +284,7 @@ def launch_stack(launch_file: str, assignments: list[str], args) -> int:
     :func:`add_stack_arguments`, recording every channel; returns the launch's exit code."""
     argv = [str(ROOT / "launch" / launch_file), *assignments,
             f"controller:={args.controller}", f"vehicle:={args.vehicle}",
-            f"compensate_delay:={args.compensate_delay:g}",
+            f"compensate_delay:={args.compensate_delay:g}", f"allocation:={args.allocation}",
             "--log", "--prefix", args.prefix]
     if args.lcm_url:
         argv += ["--lcm-url", args.lcm_url]

@@ -5,9 +5,11 @@ THRUSTER_PWM stamped with that tick comes back (LCM transport included), and rea
 node's own in-process figure (loop_latency_us in CONTROLLER_STATUS).
 
     python bench/bench_controller.py [CONTROLLER ...] [--compensate-delay S]
+                                     [--allocation least-squares|min-power]
 
 ``--compensate-delay`` runs each controller with the node's delay compensation on (its
-prediction over S seconds: two steps of the vehicle model per control step).
+prediction over S seconds: two steps of the vehicle model per control step);
+``--allocation min-power`` runs the PID with the min-power thrust allocation.
 """
 
 from __future__ import annotations
@@ -25,10 +27,12 @@ from auvstack.lcmio import subscribe
 from auvstack.rotations import euler_to_quat
 
 
-def run(controller: str, steps: int = 2000, compensate_delay: float = 0.0):
+def run(controller: str, steps: int = 2000, compensate_delay: float = 0.0,
+        allocation: str = "least-squares"):
     url = private_url()
     node = start("-m", "controller_node", "--controller", controller, "--clock", "sim",
-                 "--compensate-delay", str(compensate_delay), "--lcm-url", url)
+                 "--compensate-delay", str(compensate_delay), "--allocation", allocation,
+                 "--lcm-url", url)
     lc = lcm.LCM(url)
     replies, inner = {}, []
     subscribe(lc, "MOLA.THRUSTER_PWM", lambda c, d: replies.setdefault(
@@ -60,6 +64,8 @@ def run(controller: str, steps: int = 2000, compensate_delay: float = 0.0):
     inner_arr = np.array(inner[100:])
     label = controller + (f" + {1e3 * compensate_delay:g} ms compensated"
                           if compensate_delay else "")
+    if allocation != "least-squares":
+        label += f" ({allocation})"
     print(f"{label:7s}: tick -> PWM over LCM p50 {np.percentile(lat, 50):6.0f} µs, "
           f"p99 {np.percentile(lat, 99):6.0f} µs; in-node step p50 "
           f"{np.percentile(inner_arr, 50):5.0f} µs, p99 {np.percentile(inner_arr, 99):5.0f} µs "
@@ -68,10 +74,14 @@ def run(controller: str, steps: int = 2000, compensate_delay: float = 0.0):
 
 if __name__ == "__main__":
     args = sys.argv[1:]
-    delay = 0.0
+    delay, allocation = 0.0, "least-squares"
     if "--compensate-delay" in args:
         i = args.index("--compensate-delay")
         delay = float(args[i + 1])
         del args[i:i + 2]
+    if "--allocation" in args:
+        i = args.index("--allocation")
+        allocation = args[i + 1]
+        del args[i:i + 2]
     for c in (args or ["pid"]):
-        run(c, compensate_delay=delay)
+        run(c, compensate_delay=delay, allocation=allocation)

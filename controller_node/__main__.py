@@ -14,6 +14,7 @@ from auvstack.cli import (
     run_main,
 )
 from auvstack.errors import ConfigError
+from controller_node.allocation import ALLOCATIONS
 
 PROG = "controller_node"
 
@@ -24,6 +25,9 @@ def main(argv=None) -> int:
     p.add_argument("--controller", default="pid",
                    help="pid, tqc-hp, tqc-ea, tqc-hp-robust, tqc-ea-robust, or PATH "
                         "(.safetensors policy or .yaml PID gains)")
+    p.add_argument("--allocation", choices=ALLOCATIONS, default="least-squares",
+                   help="the PID's thrust allocation: least-squares (default) or min-power, "
+                        "the same wrench on the fewest watts (docs/vehicle.md)")
     p.add_argument("--clock", choices=["wall", "sim"], default="wall",
                    help="wall: own 20 Hz timer (hardware, run-sim); sim: one step per SIM_TICK")
     p.add_argument("--nav", choices=["ground-truth", "dead-reckoning"], default="ground-truth",
@@ -71,7 +75,8 @@ def main(argv=None) -> int:
             except ValueError as err:
                 raise ConfigError(str(err)) from None
         vehicle = load_vehicle(args.vehicle)
-        controller = load_controller(args.controller, vehicle, args.allow_vehicle_mismatch)
+        controller = load_controller(args.controller, vehicle, args.allow_vehicle_mismatch,
+                                     args.allocation)
         if delay > 0:
             controller = DelayCompensated(controller, vehicle, delay)
         key = auth.key_from_args(args.auth_key)
@@ -93,6 +98,8 @@ def main(argv=None) -> int:
         if warning:
             sys.stderr.write(f"warning: {warning}\n")
         compensation = f", compensating {1e3 * delay:g} ms of delay" if delay else ""
+        if args.allocation != "least-squares":
+            compensation += f", {args.allocation} allocation"
         sys.stderr.write(f"{PROG}: {args.controller}{source} on {vehicle.name}, clock "
                          f"{args.clock}, nav {args.nav}{compensation}, prefix {args.prefix}\n")
         node.run()

@@ -1,7 +1,7 @@
 """Thrust allocation: body wrench τ -> 8 thruster forces -> T200 PWM.
 
-Unconstrained: f = T⁺ τ, the minimum-norm solution of T f = τ (Fossen 2021,
-sec. 11.2, unconstrained least-squares allocation), with T the 6 × 8
+Least squares (the default): f = T⁺ τ, the minimum-norm solution of T f = τ (Fossen
+2021, sec. 11.2, unconstrained least-squares allocation), with T the 6 × 8
 configuration matrix from the vehicle file.
 
 Saturation: each thruster can give between its reverse and forward bollard limits
@@ -9,6 +9,20 @@ Saturation: each thruster can give between its reverse and forward bollard limit
 s ∈ (0, 1] that brings every thruster inside its limits, so τ_out = s·τ keeps the
 commanded wrench's direction (our choice over cola2's attitude-first priority: the
 MOLA layout couples every thruster to every DOF, so a priority split saves little).
+
+Min power (``method="min-power"``): with 8 thrusters for 6 DOF the same wrench has a
+2-dimensional family of force vectors, f = f_LS + N z with N an orthonormal basis of
+ker T (T N = 0). Of those inside the thrusters' limits, this one draws the least
+electrical power by the T200 power fit the power monitor reports (:mod:`auvstack.power`;
+Johansen & Fossen 2013, "Control allocation — a survey", sec. 2.2.3, the optimisation
+form of allocation):
+
+    z* = argmin_z  Σ_i P(f_LS,i + (N z)_i)   s.t.  f_min ≤ f_LS + N z ≤ f_max,
+
+P(f) the fit's watts at the PWM that gives f. P is convex in f (the T200 draws
+about |f|^1.5), so a coarse-to-fine grid search over z finds the minimum; the search
+starts from z = 0, so the result never draws more than least squares. The wrench is
+the same; the watts differ because the T200 is asymmetric and its power convex.
 
 Forces -> PWM by inverting the measured T200 thrust curve from the dead-band edges
 (:class:`auvstack.t200.ThrustInverse`): a small non-zero force jumps the dead band.
@@ -18,26 +32,90 @@ from __future__ import annotations
 
 import numpy as np
 
+from auvstack.errors import ConfigError
+from auvstack.power import shipped_fit
 from auvstack.t200 import ThrustInverse
 from auvstack.vehicle import Vehicle
 
+ALLOCATIONS = ("least-squares", "min-power")
+
+# The min-power search: a GRID × GRID lattice of null-space offsets per level, each
+# level's lattice 1/_SHRINK the width of the one before; the last is about 0.3 N fine
+# (finer lattices save < 0.1 % more watts at twice the time of one step).
+_GRID = 15
+_SHRINK = 7.0
+_LEVELS = 3
+_POWER_SAMPLES = 4001  # P(f) tabulated on this many forces from f_min to f_max
+
 
 class Allocator:
-    def __init__(self, vehicle: Vehicle):
+    def __init__(self, vehicle: Vehicle, method: str = "least-squares"):
+        if method not in ALLOCATIONS:
+            raise ConfigError(f"allocation '{method}': use {' or '.join(ALLOCATIONS)}")
+        self.method = method
         self.T = vehicle.T
         self.T_pinv = np.linalg.pinv(self.T)
         self.inverse = ThrustInverse.at_supply(vehicle.supply_voltage)
         self.f_max = self.inverse.max_forward_n
         self.f_min = self.inverse.max_reverse_n  # negative
+        if method == "min-power":
+            self._init_min_power(vehicle)
 
-    def forces(self, tau: np.ndarray) -> np.ndarray:
-        """(N, 6) wrench -> (N, 8) forces, scaled to the thruster limits (direction kept)."""
+    def _init_min_power(self, vehicle: Vehicle) -> None:
+        _, s, vt = np.linalg.svd(self.T)
+        rank = int(np.sum(s > 1e-9 * s[0]))
+        self.null_basis = vt[rank:].T  # (n, n − rank), orthonormal, T N = 0
+        watts = shipped_fit(vehicle.supply_voltage).watts
+        self._force_grid = np.linspace(self.f_min, self.f_max, _POWER_SAMPLES)
+        self._watts_grid = watts(self.inverse.pwm(self._force_grid))
+        self._force_step = self._force_grid[1] - self._force_grid[0]
+        k = self.null_basis.shape[1]
+        u = np.linspace(-1.0, 1.0, _GRID)
+        lattice = np.stack(np.meshgrid(*([u] * k), indexing="ij"), -1).reshape(-1, k)
+        # The basis is orthonormal, so |N z| ≤ |z|: a first half-width of f_max − f_min
+        # spans every feasible offset; each level's lattice is _SHRINK times finer.
+        half_widths = (self.f_max - self.f_min) / _SHRINK ** np.arange(_LEVELS)
+        self._lattice_forces = [h * lattice @ self.null_basis.T for h in half_widths]
+
+    def least_squares_forces(self, tau: np.ndarray) -> np.ndarray:
+        """(N, 6) wrench -> (N, 8) forces f = T⁺τ, scaled to the thruster limits
+        (direction kept)."""
         f = np.asarray(tau, dtype=float) @ self.T_pinv.T
         with np.errstate(divide="ignore", invalid="ignore"):
             ratio = np.where(f > self.f_max, self.f_max / f,
                              np.where(f < self.f_min, self.f_min / f, 1.0))
         s = np.min(ratio, axis=-1, keepdims=True)
         return f * s
+
+    def thruster_watts(self, forces: np.ndarray) -> np.ndarray:
+        """Each thruster's electrical watts at ``forces`` by the T200 power fit, the one
+        the power monitor reports (:mod:`auvstack.power`): the min-power objective."""
+        idx = (np.clip(forces, self.f_min, self.f_max) - self.f_min) / self._force_step
+        i = np.minimum(idx.astype(int), _POWER_SAMPLES - 2)
+        w = idx - i
+        return (1.0 - w) * self._watts_grid[i] + w * self._watts_grid[i + 1]
+
+    def _min_power_forces(self, f_ls: np.ndarray) -> np.ndarray:
+        n = f_ls.shape[0]
+        rows = np.arange(n)
+        offset = np.zeros_like(f_ls)  # N z, the null-space offset so far
+        best = self.thruster_watts(f_ls).sum(-1)
+        for steps in self._lattice_forces:  # (G, 8): N × each lattice point, this level
+            f = (f_ls + offset)[:, None, :] + steps[None]  # (N, G, 8)
+            inside = np.all((f <= self.f_max) & (f >= self.f_min), axis=-1)
+            watts = np.where(inside, self.thruster_watts(f).sum(-1), np.inf)
+            pick = np.argmin(watts, axis=1)
+            better = watts[rows, pick] < best
+            offset = np.where(better[:, None], f[rows, pick] - f_ls, offset)
+            best = np.where(better, watts[rows, pick], best)
+        return f_ls + offset
+
+    def forces(self, tau: np.ndarray) -> np.ndarray:
+        """(N, 6) wrench -> (N, 8) forces inside the thruster limits, by the method."""
+        f = self.least_squares_forces(tau)
+        if self.method == "min-power" and self.null_basis.shape[1]:
+            f = self._min_power_forces(np.atleast_2d(f)).reshape(f.shape)
+        return f
 
     def pwm(self, tau: np.ndarray) -> np.ndarray:
         return self.inverse.pwm(self.forces(tau))

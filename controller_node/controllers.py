@@ -14,6 +14,7 @@ from auvstack import CONTROL_PERIOD_S
 from auvstack.errors import ConfigError
 from auvstack.vehicle import Vehicle
 from controller_node import task
+from controller_node.allocation import ALLOCATIONS
 from controller_node.pid import CascadedPID, load_gains, tuned_gains_path
 from controller_node.policy_export import MLPPolicy
 from controller_node.residual import ResidualBase, applied_action
@@ -55,15 +56,16 @@ class PIDController:
     name = "PID"
     accepts_tilted_goals = True  # the cascade's errors are in the body frame at any goal
 
-    def __init__(self, vehicle: Vehicle, gains_path=None):
-        """The cascade with ``gains_path``, by default the vehicle's own tuned gains."""
+    def __init__(self, vehicle: Vehicle, gains_path=None, allocation: str = "least-squares"):
+        """The cascade with ``gains_path``, by default the vehicle's own tuned gains, and
+        its wrench allocated by ``allocation`` (:data:`~controller_node.allocation.ALLOCATIONS`)."""
         if gains_path is None:
             gains_path = tuned_gains_path(vehicle.name)
             if not gains_path.is_file():
                 raise ConfigError(f"no tuned PID gains for {vehicle.name}: make tune-pid "
                                   f"VEHICLE=... && make ship-gains VEHICLE=..., or pass a "
                                   f"gains .yaml as the controller", source=str(gains_path))
-        self.pid = CascadedPID(vehicle, load_gains(gains_path))
+        self.pid = CascadedPID(vehicle, load_gains(gains_path), allocation=allocation)
 
     def reset(self, n: int) -> None:
         self.pid.reset(n)
@@ -165,13 +167,20 @@ def nominal_model_warning(policy: MLPPolicy, name: str, vehicle: Vehicle) -> str
             f"(docs/results.md, robustness); {instead}")
 
 
-def load_controller(spec: str, vehicle: Vehicle, allow_vehicle_mismatch: bool = False
-                    ) -> Controller:
+def load_controller(spec: str, vehicle: Vehicle, allow_vehicle_mismatch: bool = False,
+                    allocation: str = "least-squares") -> Controller:
     """``pid``, a name in :data:`POLICY_NAMES` (the vehicle's own shipped policy,
     :func:`shipped_policy_path`), a policy ``PATH.safetensors`` or a gains ``PATH.yaml``.
-    A policy trained for another vehicle than ``vehicle`` is refused (:func:`check_vehicle`)."""
+    A policy trained for another vehicle than ``vehicle`` is refused (:func:`check_vehicle`).
+    ``allocation`` is the PID's (a policy commands each thruster's PWM itself)."""
+    if allocation not in ALLOCATIONS:
+        raise ConfigError(f"allocation '{allocation}': use {' or '.join(ALLOCATIONS)}")
+    is_pid = spec == "pid" or Path(spec).suffix in (".yaml", ".yml")
+    if allocation != "least-squares" and not is_pid:
+        raise ConfigError(f"allocation '{allocation}' is the PID's: controller '{spec}' "
+                          f"commands each thruster's PWM itself")
     if spec == "pid":
-        return PIDController(vehicle)
+        return PIDController(vehicle, allocation=allocation)
     if spec in POLICY_NAMES:
         path = shipped_policy_path(spec, vehicle.name)
         if not path.exists():
@@ -188,7 +197,7 @@ def load_controller(spec: str, vehicle: Vehicle, allow_vehicle_mismatch: bool = 
         check_vehicle(policy, str(p), vehicle, allow_vehicle_mismatch)
         return PolicyController(policy, p.stem, vehicle)
     if p.suffix in (".yaml", ".yml"):
-        return PIDController(vehicle, p)
+        return PIDController(vehicle, p, allocation)
     if p.suffix == ".zip":
         raise ConfigError("SB3 .zip models unpickle code; export a weights-only "
                           ".safetensors policy (controller_node.policy_export)", source=spec)

@@ -15,7 +15,8 @@ Inner loop, on the twist error::
 −ν̇ by finite difference for the inner loop), which avoids derivative kick on a new
 goal. Anti-windup: an integrator only grows while its loop's output is not
 saturated in that direction (conditional integration) and is clamped to its limit.
-τ goes to :class:`~controller_node.allocation.Allocator` for the PWM.
+τ goes to :class:`~controller_node.allocation.Allocator` for the PWM, by least squares
+(the default) or the minimum-power allocation of the same wrench.
 """
 
 from __future__ import annotations
@@ -113,10 +114,11 @@ class CascadedPID:
 
     name = "pid"
 
-    def __init__(self, vehicle: Vehicle, gains: PIDGains, dt: float = CONTROL_PERIOD_S):
+    def __init__(self, vehicle: Vehicle, gains: PIDGains, dt: float = CONTROL_PERIOD_S,
+                 allocation: str = "least-squares"):
         self.gains = gains
         self.dt = dt
-        self.allocator = Allocator(vehicle)
+        self.allocator = Allocator(vehicle, allocation)
         self.reset(1)
 
     def reset(self, n: int) -> None:

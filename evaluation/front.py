@@ -8,6 +8,12 @@ member and every shipped policy flies the 729 grid; ``front.md`` lists mean powe
 ‖e_p‖ RMSE, the per-axis RMSEs, θ and t_s, and says for each policy which PIDs it is
 beyond: drawing no more power than that PID and better in all five of x, y, z, θ and
 t_s. ``front.png`` plots power against ‖e_p‖ RMSE and against t_s.
+
+``--min-power-scales`` adds the tuned gains with the min-power allocation
+(:mod:`controller_node.allocation`) at those scales: the same wrench as least squares,
+so the same flight on fewer watts; each is checked against the family like a policy,
+its least-squares twin (same gains and scale) left out, and its saving against that
+twin is listed.
 """
 
 from __future__ import annotations
@@ -26,6 +32,9 @@ from power_monitor.model import PowerModel
 
 STIFF_GAINS = REPO_ROOT / "learning" / "config" / "pid_demo_hp.yaml"
 DEFAULT_SCALES = tuple(round(0.4 + 0.1 * i, 1) for i in range(9))
+# Two scales whose min-power PIDs draw no more than the least-squares PIDs at ×0.7 and
+# ×0.8 (they draw about 4.7 % less than least squares at the same scale).
+DEFAULT_MIN_POWER_SCALES = (0.73, 0.83)
 FIVE = ("rmse_x", "rmse_y", "rmse_z", "rmse_theta", "settling_time_s")
 
 
@@ -48,16 +57,25 @@ def main(argv=None) -> int:
     p.add_argument("--policies", default=",".join(POLICY_NAMES),
                    help="policies to place on the front: shipped names or policy files "
                         "(default: every shipped policy)")
+    p.add_argument("--min-power-scales",
+                   default=",".join(str(s) for s in DEFAULT_MIN_POWER_SCALES),
+                   help="ν_max scales of the tuned gains with the min-power allocation "
+                        "(default 0.73,0.83; '' for none)")
     p.add_argument("--out", default=str(RUNS_DIR / "eval"), help="output folder")
     args = p.parse_args(argv)
 
-    def body():
+    def parse_scales(text: str, flag: str, allow_empty: bool = False) -> list[float]:
         try:
-            scales = [float(s) for s in args.scales.split(",")]
+            scales = [float(s) for s in text.split(",") if s.strip()]
         except ValueError:
-            raise ConfigError(f"--scales '{args.scales}': expected numbers") from None
-        if not scales or any(not 0 < s <= 3 for s in scales):
-            raise ConfigError(f"--scales '{args.scales}': each must lie in (0, 3]")
+            raise ConfigError(f"{flag} '{text}': expected numbers") from None
+        if (not scales and not allow_empty) or any(not 0 < s <= 3 for s in scales):
+            raise ConfigError(f"{flag} '{text}': each must lie in (0, 3]")
+        return scales
+
+    def body():
+        scales = parse_scales(args.scales, "--scales")
+        min_power_scales = parse_scales(args.min_power_scales, "--min-power-scales", True)
         vehicle = load_vehicle("mola")
         power = PowerModel(vehicle.supply_voltage)
         family = {}
@@ -69,15 +87,24 @@ def main(argv=None) -> int:
                 family[f"PID {label} ×{s:g}"] = point(c, vehicle, power)
                 print(f"front: PID {label} ×{s:g}: {family[f'PID {label} ×{s:g}']['power']:.1f} W",
                       flush=True)
+        allocated, twins = {}, {}
+        for s in min_power_scales:
+            name = f"PID tuned ×{s:g}, min-power"
+            gains = load_gains(TUNED_GAINS).with_twist_limit(s)
+            for allocation, into in (("min-power", allocated), ("least-squares", twins)):
+                c = PIDController(vehicle, TUNED_GAINS, allocation)
+                c.pid.gains = gains
+                into[name] = point(c, vehicle, power)
+            print(f"front: {name}: {allocated[name]['power']:.1f} W", flush=True)
         from evaluation.__main__ import LABELS
 
         policies = {LABELS.get(n, n): point(load_controller(n, vehicle), vehicle, power)
                     for n in args.policies.split(",") if n}
         out = Path(args.out)
         out.mkdir(parents=True, exist_ok=True)
-        text = report(family, policies)
+        text = report(family, policies, allocated, twins)
         (out / "front.md").write_text(text)
-        figure(family, policies, out / "front.png")
+        figure(family, {**allocated, **policies}, out / "front.png")
         print(text)
         print(f"front: wrote {out / 'front.md'} and {out / 'front.png'}")
         return 0
@@ -85,25 +112,38 @@ def main(argv=None) -> int:
     return run_main("evaluation.front", body)
 
 
-def report(family: dict, policies: dict) -> str:
+def twin_name(allocated_name: str) -> str:
+    """The family member flying the same gains and scale by least squares."""
+    return allocated_name.split(", ")[0]
+
+
+def report(family: dict, policies: dict, allocated: dict | None = None,
+           twins: dict | None = None) -> str:
+    allocated, twins = allocated or {}, twins or {}
     lines = ["# The PID family's power-accuracy front on the 729 grid", "",
              "Command: `make front`. ‖e_p‖ is the RMSE of the position error's norm.", "",
              "| controller | power (W) | ‖e_p‖ RMSE (m) | x / y / z RMSE (m) | θ (rad) | t_s (s) "
              "| settled |", "|---|---|---|---|---|---|---|"]
-    for name, r in {**family, **policies}.items():
+    for name, r in {**family, **allocated, **policies}.items():
         lines.append(f"| {name} | {r['power']:.1f} | {r['rmse']:.3f} | {r['rmse_x']:.3f} / "
                      f"{r['rmse_y']:.3f} / {r['rmse_z']:.3f} | {r['rmse_theta']:.3f} | "
                      f"{r['settling_time_s']:.2f} | {r['settled']}/729 |")
     lines += ["", "## Beyond the front?", ""]
-    for name, r in policies.items():
-        won = [n for n, f in family.items() if beyond(r, f)]
-        cheaper = [n for n, f in family.items() if r["power"] <= f["power"]]
+    for name, r in {**allocated, **policies}.items():
+        rivals = {n: f for n, f in family.items() if n != twin_name(name)}
+        won = [n for n, f in rivals.items() if beyond(r, f)]
+        cheaper = [n for n, f in rivals.items() if r["power"] <= f["power"]]
         if won:
-            lines.append(f"- {name} is beyond {len(won)} of the {len(family)} PIDs: it draws no "
+            lines.append(f"- {name} is beyond {len(won)} of the {len(rivals)} PIDs: it draws no "
                          f"more power and beats each in x, y, z, θ and t_s: {', '.join(won)}.")
         else:
             lines.append(f"- {name} is beyond none: of the {len(cheaper)} PIDs that draw at "
                          f"least its power, none is worse than it in all five metrics.")
+        if name in twins:
+            t = twins[name]
+            lines.append(f"  Least squares at the same gains and scale: {t['power']:.1f} W, so "
+                         f"min-power draws {100 * (1 - r['power'] / t['power']):.1f} % less; "
+                         f"largest metric change {max(abs(r[k] - t[k]) for k in FIVE):.4f}.")
     return "\n".join(lines) + "\n"
 
 
@@ -124,7 +164,8 @@ def figure(family: dict, policies: dict, path: Path) -> None:
                 ax.annotate(n.split("×")[1], (r[key], r["power"]), fontsize=7,
                             textcoords="offset points", xytext=(3, 3))
         for n, r in policies.items():
-            ax.plot(r[key], r["power"], "*", markersize=14, label=n)
+            ax.plot(r[key], r["power"], "^" if "min-power" in n else "*", markersize=11,
+                    label=n)
         ax.set_xlabel(label)
         ax.set_ylabel("mean power (W)")
         ax.grid(alpha=0.3)

@@ -3,6 +3,7 @@ record: true               # always record every channel (the recorder, into run
 arguments:
   controller: pid          # pid, tqc-hp, tqc-ea, tqc-hp-robust, tqc-ea-robust, or a policy / gains path
   vehicle: mola
+  allocation: least-squares  # the PID's: least-squares or min-power (the same wrench on the fewest watts)
   # s: the sensors-to-thrusters latency the controller predicts over (0: off). One
   # setting for any latency of 0-50 ms: docs/results.md, "One setting for every delay".
   compensate_delay: 0.035
@@ -13,5 +14,5 @@ processes:
     start_delay: 0.3
   - name: controller
     # dead reckoning from DVL + IMU + depth: the only navigation a vehicle has
-    command: ["{python}", "-m", "controller_node", "--controller", "{controller}", "--vehicle", "{vehicle}", "--compensate-delay", "{compensate_delay}", "--clock", "wall", "--nav", "dead-reckoning", "--initial-fix", "{initial_fix}"]
+    command: ["{python}", "-m", "controller_node", "--controller", "{controller}", "--vehicle", "{vehicle}", "--compensate-delay", "{compensate_delay}", "--allocation", "{allocation}", "--clock", "wall", "--nav", "dead-reckoning", "--initial-fix", "{initial_fix}"]
     respawn: true

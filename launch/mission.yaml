@@ -5,6 +5,7 @@ arguments:
   clock: wall            # sim: lockstep, faster than real time
   noise: "on"
   vehicle: mola
+  allocation: least-squares  # the PID's: least-squares or min-power (the same wrench on the fewest watts)
   compensate_delay: 0    # s: the sensors-to-thrusters latency the controller predicts over (0: off)
 processes:
   - name: sim
@@ -14,7 +15,7 @@ processes:
     command: ["{python}", "-m", "power_monitor", "--voltage", "16"]
     start_delay: 0.3
   - name: controller
-    command: ["{python}", "-m", "controller_node", "--controller", "{controller}", "--vehicle", "{vehicle}", "--compensate-delay", "{compensate_delay}", "--clock", "{clock}", "--nav", "ground-truth"]
+    command: ["{python}", "-m", "controller_node", "--controller", "{controller}", "--vehicle", "{vehicle}", "--compensate-delay", "{compensate_delay}", "--allocation", "{allocation}", "--clock", "{clock}", "--nav", "ground-truth"]
     start_delay: 1.0
   - name: mission
     command: ["{python}", "-m", "mission_runner", "{mission}", "--clock", "{clock}", "--label", "{controller}"]

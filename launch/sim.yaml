@@ -2,6 +2,7 @@ description: sim_node (wall clock) + controller_node (ground-truth navigation) +
 arguments:
   controller: pid        # pid, tqc-hp, tqc-ea, or a policy / gains path
   vehicle: mola
+  allocation: least-squares  # the PID's: least-squares or min-power (the same wrench on the fewest watts)
   compensate_delay: 0    # s: the sensors-to-thrusters latency the controller predicts over (0: off)
 processes:
   - name: sim
@@ -11,7 +12,7 @@ processes:
     command: ["{python}", "-m", "power_monitor", "--voltage", "16"]
     start_delay: 0.3
   - name: controller
-    command: ["{python}", "-m", "controller_node", "--controller", "{controller}", "--vehicle", "{vehicle}", "--compensate-delay", "{compensate_delay}", "--clock", "wall", "--nav", "ground-truth"]
+    command: ["{python}", "-m", "controller_node", "--controller", "{controller}", "--vehicle", "{vehicle}", "--compensate-delay", "{compensate_delay}", "--allocation", "{allocation}", "--clock", "wall", "--nav", "ground-truth"]
     start_delay: 1.0
   - name: mission
     command: ["{python}", "-m", "auvstack.mission", "--duration", "40"]

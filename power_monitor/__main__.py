@@ -18,8 +18,9 @@ PROG = "power_monitor"
 
 
 def do_fit(voltage: float, plot: bool = True) -> dict:
+    from auvstack.power import fit_path
     from auvstack.t200 import load_table
-    from power_monitor.model import fit, fit_path, fit_report, save_fit
+    from power_monitor.model import fit, fit_report, save_fit
 
     if voltage not in (10, 12, 14, 16, 18, 20):
         raise ConfigError(f"--voltage {voltage}: measured tables are 10, 12, 14, 16, 18, 20 V")

@@ -1,64 +1,21 @@
-"""The one power model: T200 PWM (µs) -> electrical power (W).
+"""The power monitor's model: T200 PWM (µs) -> electrical power (W), and energy.
 
-The paper infers each thruster's electrical power from its PWM with a 4th-order
-polynomial fitted to the T200 datasheet. Ours is fitted to the measured table
-(``auvstack/data/t200``) in two halves, each from its dead-band edge outwards::
-
-    P(pwm) = 0                                   inside the measured dead band
-    P(pwm) = Σ_{k=1..4} c_k d^k,  d = (pwm − hi)/100   forward  (pwm > hi)
-    P(pwm) = Σ_{k=1..4} r_k d^k,  d = (lo − pwm)/100   reverse  (pwm < lo)
-
-with no constant term (P = 0 at the edge: continuous) and c_k, r_k >= 0 (a
-non-negative least-squares fit), so P is never negative and grows monotonically
-away from 1500 µs. The evaluation, the reward/report code and the LCM node all call
-:meth:`PowerModel.watts`. ``mode='table'`` is the reference: exact interpolation of
-the measured table.
+:class:`PowerModel` evaluates the stack's one power model, the 4th-order fit of
+:mod:`auvstack.power` (``mode='table'`` is the reference: exact interpolation of the
+measured table); :func:`fit` makes that fit from the table. The evaluation, the
+reward/report code and the LCM node all call :meth:`PowerModel.watts`.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 from scipy.optimize import nnls
 
-from auvstack.config import Checker, load_yaml
 from auvstack.errors import ConfigError
-from auvstack.t200 import (
-    PWM_MAX,
-    PWM_MIN,
-    PWM_STOP,
-    T200Table,
-    clamp_pwm,
-    load_table,
-    power_from_pwm_table,
-)
-
-FITS_DIR = Path(__file__).resolve().parent / "fits"
-DEGREE = 4
-SCALE_US = 100.0  # d is in units of 100 µs: keeps the least-squares problem well conditioned
-
-
-def fit_path(voltage: float) -> Path:
-    return FITS_DIR / f"t200_{int(round(voltage))}v.yaml"
-
-
-@dataclass(frozen=True)
-class PowerFit:
-    voltage: float
-    dead_band: tuple[float, float]
-    forward: np.ndarray  # c_1..c_4
-    reverse: np.ndarray  # r_1..r_4
-
-    def watts(self, pwm_us) -> np.ndarray:
-        pwm = clamp_pwm(pwm_us)
-        lo, hi = self.dead_band
-        d_f = np.maximum(pwm - hi, 0.0) / SCALE_US
-        d_r = np.maximum(lo - pwm, 0.0) / SCALE_US
-        p_f = sum(c * d_f ** (k + 1) for k, c in enumerate(self.forward))
-        p_r = sum(c * d_r ** (k + 1) for k, c in enumerate(self.reverse))
-        return np.maximum(p_f + p_r, 0.0)
+from auvstack.power import DEGREE, SCALE_US, PowerFit, load_fit, shipped_fit
+from auvstack.t200 import T200Table, load_table, power_from_pwm_table
 
 
 def fit(table: T200Table) -> PowerFit:
@@ -85,7 +42,7 @@ def save_fit(pf: PowerFit, report: dict, path: Path) -> None:
     import yaml
 
     doc = {
-        "model": "T200 electrical power, 4th-order polynomial per half (power_monitor/model.py)",
+        "model": "T200 electrical power, 4th-order polynomial per half (auvstack/power.py)",
         "source": "Blue Robotics T200 Public Performance Data, 10-20 V, September 2019",
         "voltage": float(pf.voltage),
         "dead_band_us": [float(pf.dead_band[0]), float(pf.dead_band[1])],
@@ -100,24 +57,6 @@ def save_fit(pf: PowerFit, report: dict, path: Path) -> None:
     path.write_text(yaml.safe_dump(doc, sort_keys=False))
 
 
-def load_fit(path: str | Path) -> PowerFit:
-    raw = load_yaml(path)
-    c = Checker(str(path))
-    c.keys(raw, "", {"model", "source", "voltage", "dead_band_us", "dead_band_treatment",
-                     "scale_us", "forward_coefficients", "reverse_coefficients", "fit_report"})
-    band = c.vector(raw["dead_band_us"], "dead_band_us", 2)
-    if not PWM_MIN <= band[0] <= PWM_STOP <= band[1] <= PWM_MAX:
-        c.fail("dead_band_us", f"must bracket {PWM_STOP} µs within {PWM_MIN}-{PWM_MAX}")
-    if c.number(raw["scale_us"], "scale_us", positive=True) != SCALE_US:
-        c.fail("scale_us", f"this model uses {SCALE_US}")
-    fwd = c.vector(raw["forward_coefficients"], "forward_coefficients", DEGREE)
-    rev = c.vector(raw["reverse_coefficients"], "reverse_coefficients", DEGREE)
-    if np.any(fwd < 0) or np.any(rev < 0):
-        c.fail("forward_coefficients", "coefficients must be >= 0 (monotone, non-negative)")
-    return PowerFit(voltage=c.number(raw["voltage"], "voltage", positive=True),
-                    dead_band=(float(band[0]), float(band[1])), forward=fwd, reverse=rev)
-
-
 class PowerModel:
     """PWM -> watts, per thruster. ``mode``: 'polynomial' (default) or 'table'."""
 
@@ -129,14 +68,7 @@ class PowerModel:
         self.mode = mode
         self.table = load_table(voltage)
         if mode == "polynomial":
-            path = Path(fit_file) if fit_file else fit_path(voltage)
-            if fit_file is None and not path.exists():
-                raise ConfigError(f"no shipped power fit for {voltage} V (have 12-20 V); run "
-                                  f"`python -m power_monitor fit --voltage {voltage}`",
-                                  source=str(path))
-            self.fit = load_fit(path)
-            if abs(self.fit.voltage - self.voltage) > 1e-9 and fit_file is None:
-                raise ConfigError(f"fit is for {self.fit.voltage} V", source=str(path))
+            self.fit = load_fit(fit_file) if fit_file else shipped_fit(voltage)
 
     def watts(self, pwm_us) -> np.ndarray:
         if self.mode == "table":

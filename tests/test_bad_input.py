@@ -78,6 +78,15 @@ def test_malformed_vehicle_yaml_exits_2(tmp_path):
     assert r.returncode == 2 and str(p) in r.stderr and "malformed YAML" in r.stderr
 
 
+def test_an_allocation_for_a_policy_and_an_unknown_one_exit_2_in_one_line():
+    r = run_cli("-m", "controller_node", "--controller", "tqc-ea-robust",
+                "--allocation", "min-power")
+    assert r.returncode == 2 and len(r.stderr.splitlines()) == 1
+    assert "allocation 'min-power' is the PID's" in r.stderr
+    r = run_cli("-m", "controller_node", "--allocation", "cheapest")
+    assert r.returncode == 2 and "--allocation" in r.stderr and "cheapest" in r.stderr
+
+
 def test_corrupt_and_wrong_size_models_exit_2(tmp_path):
     from safetensors.numpy import save_file
 

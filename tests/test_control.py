@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
@@ -37,6 +39,42 @@ def test_saturated_allocation_keeps_the_wrench_direction(mola):
     cos = np.dot(got[0], tau[0]) / (np.linalg.norm(got[0]) * np.linalg.norm(tau[0]))
     assert cos == pytest.approx(1.0, abs=1e-12)
     assert np.isclose(np.max(f), alloc.f_max) or np.isclose(np.min(f), alloc.f_min)
+
+
+def test_min_power_allocation_flies_the_same_wrench_on_fewer_watts(mola):
+    least_squares, min_power = Allocator(mola), Allocator(mola, "min-power")
+    rng = np.random.default_rng(4)
+    # Transit-sized wrenches, and a few beyond the thrusters (scaled first, then searched).
+    tau = rng.normal(0, 1, (400, 6)) * np.array([60, 60, 60, 8, 8, 8])
+    tau[:20] *= 6
+    f_ls, f_mp = least_squares.forces(tau), min_power.forces(tau)
+    assert np.all(f_mp <= min_power.f_max + 1e-9) and np.all(f_mp >= min_power.f_min - 1e-9)
+    np.testing.assert_allclose(f_mp @ mola.T.T, f_ls @ mola.T.T, atol=1e-9)
+    w_ls = min_power.thruster_watts(f_ls).sum(-1)
+    w_mp = min_power.thruster_watts(f_mp).sum(-1)
+    assert np.all(w_mp <= w_ls + 1e-9)
+    # The T200's asymmetry and convexity leave watts to save on most wrenches.
+    assert 1 - w_mp.sum() / w_ls.sum() > 0.02
+    assert np.mean(w_mp < w_ls - 1e-6) > 0.9
+    # One row at a time (the node) gives what the batch gives.
+    np.testing.assert_allclose(min_power.forces(tau[5]), f_mp[5], atol=1e-12)
+
+
+def test_an_unknown_allocation_and_an_allocation_for_a_policy_are_refused(mola):
+    from auvstack.errors import ConfigError
+    from controller_node.controllers import load_controller
+
+    with pytest.raises(ConfigError, match="allocation 'cheapest': use least-squares or min-power"):
+        Allocator(mola, "cheapest")
+    with pytest.raises(ConfigError, match="allocation 'min-power' is the PID's: controller "
+                                          "'tqc-hp' commands each thruster's PWM itself"):
+        load_controller("tqc-hp", mola, allocation="min-power")
+    assert load_controller("pid", mola, allocation="min-power").pid.allocator.method == "min-power"
+    # Its objective is the power monitor's fit: a supply with none is refused by name.
+    odd = dataclasses.replace(mola, supply_voltage=15.0)
+    with pytest.raises(ConfigError, match="no shipped power fit for 15 V") as err:
+        Allocator(odd, "min-power")
+    assert "t200_15v.yaml" in str(err.value)
 
 
 def test_pwm_inversion_round_trips_through_the_thrust_curve():

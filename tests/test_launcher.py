@@ -189,4 +189,8 @@ def test_the_hardware_launch_records_and_navigates_by_dead_reckoning_only():
     assert cmd[cmd.index("--initial-fix") + 1] == "1,2,0.5"
     # the one compensation docs/results.md measured for every latency of 0-50 ms
     assert cmd[cmd.index("--compensate-delay") + 1] == "0.035"
+    assert cmd[cmd.index("--allocation") + 1] == "least-squares"
+    cmd = resolve_command(ctrl, "udpm://239.255.1.1:7667?ttl=0", "MOLA",
+                          lf.with_arguments(["allocation:=min-power"]))
+    assert cmd[cmd.index("--allocation") + 1] == "min-power"
     assert "nav" not in lf.arguments  # no way to start the vehicle on ground truth

@@ -192,3 +192,21 @@ def test_a_compensating_controller_over_lcm_flies_the_in_process_compensated_run
     expected = rollout(compensated, np.array([FIG3_START]), v, steps=300,
                        latency=Latency(0.04, 0.01, seed=5))
     np.testing.assert_array_equal(p, expected.position[:, 0])
+
+
+def test_the_min_power_pid_over_lcm_flies_the_in_process_run_on_fewer_watts(procs, lcm_url):
+    """controller_node --allocation min-power in lockstep: bit for bit the in-process
+    rollout of the same controller, and on fewer watts than least squares."""
+    from controller_node.controllers import load_controller
+    from power_monitor.model import PowerModel
+
+    start_lockstep_stack(procs, lcm_url, "pid", noise="off",
+                         extra_ctrl=("--allocation", "min-power"))
+    bus = Bus(lcm_url)
+    p, _ = positions(run_lockstep_episode(bus, FIG3_START, 200, seed=2))
+    v = load_vehicle("mola")
+    runs = {a: rollout(load_controller("pid", v, allocation=a), np.array([FIG3_START]), v,
+                       steps=200) for a in ("min-power", "least-squares")}
+    np.testing.assert_array_equal(p, runs["min-power"].position[:, 0])
+    watts = {a: PowerModel(v.supply_voltage).watts(r.pwm).sum() for a, r in runs.items()}
+    assert watts["min-power"] < 0.98 * watts["least-squares"]

@@ -9,8 +9,9 @@ from conftest import run_cli
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from auvstack.power import fit_path, load_fit
 from auvstack.t200 import load_table
-from power_monitor.model import EnergyIntegrator, PowerModel, fit, fit_path, fit_report, load_fit
+from power_monitor.model import EnergyIntegrator, PowerModel, fit, fit_report
 from power_monitor.node import PowerMonitor
 
 

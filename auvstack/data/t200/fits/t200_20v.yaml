@@ -1,4 +1,4 @@
-model: T200 electrical power, 4th-order polynomial per half (power_monitor/model.py)
+model: T200 electrical power, 4th-order polynomial per half (auvstack/power.py)
 source: Blue Robotics T200 Public Performance Data, 10-20 V, September 2019
 voltage: 20.0
 dead_band_us:
