@@ -67,8 +67,10 @@ class Allocator:
         self.null_basis = vt[rank:].T  # (n, n − rank), orthonormal, T N = 0
         watts = shipped_fit(vehicle.supply_voltage).watts
         self._force_grid = np.linspace(self.f_min, self.f_max, _POWER_SAMPLES)
-        self._watts_grid = watts(self.inverse.pwm(self._force_grid))
-        self._force_step = self._force_grid[1] - self._force_grid[0]
+        watts_grid = watts(self.inverse.pwm(self._force_grid))
+        self._watts_slope = np.diff(watts_grid)  # W per sample, linear in between
+        self._watts_grid = watts_grid[:-1]
+        self._per_newton = 1.0 / (self._force_grid[1] - self._force_grid[0])
         k = self.null_basis.shape[1]
         u = np.linspace(-1.0, 1.0, _GRID)
         lattice = np.stack(np.meshgrid(*([u] * k), indexing="ij"), -1).reshape(-1, k)
@@ -90,10 +92,9 @@ class Allocator:
     def thruster_watts(self, forces: np.ndarray) -> np.ndarray:
         """Each thruster's electrical watts at ``forces`` by the T200 power fit, the one
         the power monitor reports (:mod:`auvstack.power`): the min-power objective."""
-        idx = (np.clip(forces, self.f_min, self.f_max) - self.f_min) / self._force_step
-        i = np.minimum(idx.astype(int), _POWER_SAMPLES - 2)
-        w = idx - i
-        return (1.0 - w) * self._watts_grid[i] + w * self._watts_grid[i + 1]
+        idx = (forces - self.f_min) * self._per_newton
+        i = np.clip(idx.astype(np.intp), 0, _POWER_SAMPLES - 2)
+        return self._watts_grid[i] + self._watts_slope[i] * (idx - i)
 
     def _min_power_forces(self, f_ls: np.ndarray) -> np.ndarray:
         n = f_ls.shape[0]
