@@ -33,7 +33,7 @@ from power_monitor.model import PowerModel
 STIFF_GAINS = REPO_ROOT / "learning" / "config" / "pid_demo_hp.yaml"
 DEFAULT_SCALES = tuple(round(0.4 + 0.1 * i, 1) for i in range(9))
 # Two scales whose min-power PIDs draw no more than the least-squares PIDs at ×0.7 and
-# ×0.8 (they draw about 4.7 % less than least squares at the same scale).
+# ×0.8 (they draw 4-5 % less than least squares at the same scale).
 DEFAULT_MIN_POWER_SCALES = (0.73, 0.83)
 FIVE = ("rmse_x", "rmse_y", "rmse_z", "rmse_theta", "settling_time_s")
 

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import time
-
 import auvlcm
 import lcm
 import numpy as np
@@ -58,7 +56,15 @@ def test_with_a_key_only_a_signed_fix_is_taken(tmp_path):
 def test_a_fix_leaves_the_power_monitors_energy_alone(procs, lcm_url):
     procs.python("-m", "power_monitor", "--lcm-url", lcm_url)
     bus = Bus(lcm_url)
-    time.sleep(1.0)
+
+    def answering():  # a probe at t = 0 starts the monitor's clock and adds no energy
+        probe = messages.pwm_msg(np.full(8, 1700.0))
+        probe.header.timestamp = 0
+        bus.publish("MOLA.THRUSTER_PWM", probe)
+        bus.spin(0.05)
+        return bool(bus.received.get("MOLA.POWER"))
+
+    bus.wait_for(answering, 30.0, "the power monitor's first POWER")
 
     def energy_after(n, start_us):
         for k in range(n):

@@ -111,7 +111,7 @@ def test_a_killed_sweep_resumes_without_running_a_finished_trial_again(procs, tm
     out = tmp_path / "out"
     cmd = [PYTHON, "-m", "learning.sweep", str(path), "--out", str(out)]
     first = procs.start(*cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline = time.monotonic() + 150
+    deadline = time.monotonic() + 300  # a slow machine's Ray start and first trial
     while not list(out.glob("*/*/result.json")) and time.monotonic() < deadline:
         time.sleep(0.5)
     done = list(out.glob("*/*/result.json"))
