@@ -74,14 +74,17 @@ def run(controller: str, steps: int = 2000, compensate_delay: float = 0.0,
 
 if __name__ == "__main__":
     args = sys.argv[1:]
-    delay, allocation = 0.0, "least-squares"
-    if "--compensate-delay" in args:
-        i = args.index("--compensate-delay")
-        delay = float(args[i + 1])
+
+    def pop_option(flag: str, default: str) -> str:
+        """The value after ``flag`` (removed from args with it), or ``default``."""
+        if flag not in args:
+            return default
+        i = args.index(flag)
+        value = args[i + 1]
         del args[i:i + 2]
-    if "--allocation" in args:
-        i = args.index("--allocation")
-        allocation = args[i + 1]
-        del args[i:i + 2]
+        return value
+
+    delay = float(pop_option("--compensate-delay", "0"))
+    allocation = pop_option("--allocation", "least-squares")
     for c in (args or ["pid"]):
         run(c, compensate_delay=delay, allocation=allocation)

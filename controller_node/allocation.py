@@ -48,11 +48,16 @@ _LEVELS = 3
 _POWER_SAMPLES = 4001  # P(f) tabulated on this many forces from f_min to f_max
 
 
+def check_allocation(method: str) -> str:
+    """``method`` if it is one of :data:`ALLOCATIONS`; else a ConfigError naming it."""
+    if method not in ALLOCATIONS:
+        raise ConfigError(f"allocation '{method}': use {' or '.join(ALLOCATIONS)}")
+    return method
+
+
 class Allocator:
     def __init__(self, vehicle: Vehicle, method: str = "least-squares"):
-        if method not in ALLOCATIONS:
-            raise ConfigError(f"allocation '{method}': use {' or '.join(ALLOCATIONS)}")
-        self.method = method
+        self.method = check_allocation(method)
         self.T = vehicle.T
         self.T_pinv = np.linalg.pinv(self.T)
         self.inverse = ThrustInverse.at_supply(vehicle.supply_voltage)

@@ -14,7 +14,7 @@ from auvstack import CONTROL_PERIOD_S
 from auvstack.errors import ConfigError
 from auvstack.vehicle import Vehicle
 from controller_node import task
-from controller_node.allocation import ALLOCATIONS
+from controller_node.allocation import check_allocation
 from controller_node.pid import CascadedPID, load_gains, tuned_gains_path
 from controller_node.policy_export import MLPPolicy
 from controller_node.residual import ResidualBase, applied_action
@@ -173,8 +173,7 @@ def load_controller(spec: str, vehicle: Vehicle, allow_vehicle_mismatch: bool = 
     :func:`shipped_policy_path`), a policy ``PATH.safetensors`` or a gains ``PATH.yaml``.
     A policy trained for another vehicle than ``vehicle`` is refused (:func:`check_vehicle`).
     ``allocation`` is the PID's (a policy commands each thruster's PWM itself)."""
-    if allocation not in ALLOCATIONS:
-        raise ConfigError(f"allocation '{allocation}': use {' or '.join(ALLOCATIONS)}")
+    check_allocation(allocation)
     is_pid = spec == "pid" or Path(spec).suffix in (".yaml", ".yml")
     if allocation != "least-squares" and not is_pid:
         raise ConfigError(f"allocation '{allocation}' is the PID's: controller '{spec}' "
