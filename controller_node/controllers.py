@@ -17,7 +17,7 @@ from controller_node import task
 from controller_node.allocation import check_allocation
 from controller_node.pid import CascadedPID, load_gains, tuned_gains_path
 from controller_node.policy_export import MLPPolicy
-from controller_node.residual import ResidualBase, applied_action
+from controller_node.residual import ResidualBase
 
 MODELS_DIR = Path(__file__).resolve().parent / "models"  # package data: in every install
 #: The paper's two policies, and two trained for model mismatch as residuals on a PID
@@ -109,7 +109,7 @@ class PolicyController:
         obs = task.observation(p, q, nu, self.prev_action, goal_p, goal_q, self.integral, base)
         a = self.policy(obs)
         if base is not None:
-            a = applied_action(base, a, self.policy.residual.scale)
+            a = self.base.applied(base, a)
         self.prev_action = a
         if self.integral is not None:  # this step's error counts from the next step on
             self.integral = task.integrate_error(self.integral, p, q, goal_p, goal_q,
@@ -177,7 +177,8 @@ def load_controller(spec: str, vehicle: Vehicle, allow_vehicle_mismatch: bool = 
     is_pid = spec == "pid" or Path(spec).suffix in (".yaml", ".yml")
     if allocation != "least-squares" and not is_pid:
         raise ConfigError(f"allocation '{allocation}' is the PID's: controller '{spec}' "
-                          f"commands each thruster's PWM itself")
+                          f"commands each thruster's PWM itself (a wrench residual flies "
+                          f"the allocation its file records)")
     if spec == "pid":
         return PIDController(vehicle, allocation=allocation)
     if spec in POLICY_NAMES:

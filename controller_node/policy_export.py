@@ -43,8 +43,9 @@ def restamp(src: str | Path, dest: str | Path, metadata: dict) -> Path:
 
 class MLPPolicy:
     """A deterministic policy: obs (N, 20), or (N, 26) for the ``integral`` observation
-    (``controller_node.task``), each + 8 for a residual policy, -> action (N, 8) in
-    [-1, 1], numpy only. A residual policy's metadata holds its base PID (``residual``)."""
+    (``controller_node.task``), each + 8 for a residual policy (+ 6 in the wrench space),
+    -> action (N, 8) in [-1, 1] (a wrench residual's (N, 6)), numpy only. A residual
+    policy's metadata holds its base PID (``residual``)."""
 
     def __init__(self, layers: list[tuple[np.ndarray, np.ndarray]], metadata: dict | None = None,
                  source: str = "<memory>", obs_normalization: tuple | None = None):
@@ -57,12 +58,18 @@ class MLPPolicy:
         if "residual" in self.metadata:
             self.residual = ResidualSpec.from_dict(self.metadata["residual"], source)
         try:
-            self.observation = task.observation_kind(self.obs_dim, self.residual is not None)
+            self.observation = task.observation_kind(
+                self.obs_dim, 0 if self.residual is None else self.residual.base_dim)
         except ValueError as err:
             raise ConfigError(f"model expects {self.obs_dim} observations: {err}",
                               source=source) from err
-        if self.layers[-1][0].shape[0] != task.ACT_DIM:
-            raise ConfigError(f"model outputs {self.layers[-1][0].shape[0]} actions, "
+        outputs = self.layers[-1][0].shape[0]
+        if self.residual is not None and self.residual.space == "wrench":
+            if outputs != self.residual.action_dim:
+                raise ConfigError(f"model outputs {outputs} actions, a wrench residual "
+                                  f"{self.residual.action_dim} (one per DOF)", source=source)
+        elif outputs != task.ACT_DIM:
+            raise ConfigError(f"model outputs {outputs} actions, "
                               f"the vehicle has {task.ACT_DIM} thrusters", source=source)
 
     @classmethod

@@ -110,15 +110,15 @@ def in_goal_frame(vector_ned, goal_quaternion) -> np.ndarray:
     return np.einsum("...ji,...j->...i", R_d, vector_ned)
 
 
-def observation_kind(size: int, residual: bool = False) -> str:
+def observation_kind(size: int, base_dim: int = 0) -> str:
     """The observation kind of a policy whose input has ``size`` entries (a residual
-    policy's input ends with its base PID's ``ACT_DIM`` actions)."""
-    extra = ACT_DIM if residual else 0
+    policy's input ends with ``base_dim`` entries of its base PID:
+    :mod:`controller_node.residual`)."""
     for kind, n in OBSERVATIONS.items():
-        if n + extra == size:
+        if n + base_dim == size:
             return kind
-    known = {kind: n + extra for kind, n in OBSERVATIONS.items()}
-    raise ValueError(f"no {'residual ' if residual else ''}observation has {size} entries; "
+    known = {kind: n + base_dim for kind, n in OBSERVATIONS.items()}
+    raise ValueError(f"no {'residual ' if base_dim else ''}observation has {size} entries; "
                      f"known: {known}")
 
 
@@ -140,8 +140,8 @@ def observation(position, quaternion, nu, prev_action, goal_position=DEFAULT_GOA
                 goal_quaternion=GOAL_QUATERNION, integral=None, base_action=None) -> np.ndarray:
     """The 20-dim observation (module docstring), shape (N, 20), float32, in [-1, 1];
     with ``integral`` (N, 6) (:func:`integrate_error`) the 26-dim one; a residual
-    policy's base PID action ``base_action`` (N, 8) (:mod:`controller_node.residual`)
-    follows last."""
+    policy's base PID entries ``base_action`` (N, 8), or (N, 6) in the wrench space
+    (:mod:`controller_node.residual`), follow last."""
     e_p, e_theta = pose_error(position, quaternion, goal_position, goal_quaternion)
     e_p = in_goal_frame(e_p, goal_quaternion)
     nu = np.asarray(nu, dtype=float)

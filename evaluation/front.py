@@ -14,6 +14,11 @@ t_s. ``front.png`` plots power against ‖e_p‖ RMSE and against t_s.
 so the same flight on fewer watts; each is checked against the family like a policy,
 its least-squares twin (same gains and scale) left out, and its saving against that
 twin is listed.
+
+``--family-allocation min-power`` flies the whole family with the min-power allocation
+instead and writes ``front_min_power.md`` / ``.png``: the front to judge a controller
+that flies that allocation too (a wrench residual on it, :mod:`controller_node.residual`),
+so that the watts the allocator saves are not credited to what it learned.
 """
 
 from __future__ import annotations
@@ -25,6 +30,7 @@ from auvstack import REPO_ROOT, RUNS_DIR
 from auvstack.cli import OneLineArgumentParser, run_main
 from auvstack.errors import ConfigError
 from auvstack.vehicle import load_vehicle
+from controller_node.allocation import ALLOCATIONS
 from controller_node.controllers import POLICY_NAMES, PIDController, load_controller
 from controller_node.pid import TUNED_GAINS, load_gains
 from evaluation.rollout import evaluate, paper_grid, rollout
@@ -57,10 +63,13 @@ def main(argv=None) -> int:
     p.add_argument("--policies", default=",".join(POLICY_NAMES),
                    help="policies to place on the front: shipped names or policy files "
                         "(default: every shipped policy)")
-    p.add_argument("--min-power-scales",
-                   default=",".join(str(s) for s in DEFAULT_MIN_POWER_SCALES),
-                   help="ν_max scales of the tuned gains with the min-power allocation "
-                        "(default 0.73,0.83; '' for none)")
+    p.add_argument("--min-power-scales", default=None,
+                   help="ν_max scales of the tuned gains with the min-power allocation, "
+                        "judged against the least-squares family (default 0.73,0.83; '' "
+                        "for none)")
+    p.add_argument("--family-allocation", default="least-squares", choices=ALLOCATIONS,
+                   help="the allocation every PID of the family flies (default "
+                        "least-squares; min-power writes front_min_power.md / .png)")
     p.add_argument("--out", default=str(RUNS_DIR / "eval"), help="output folder")
     args = p.parse_args(argv)
 
@@ -75,18 +84,26 @@ def main(argv=None) -> int:
 
     def body():
         scales = parse_scales(args.scales, "--scales")
+        least_squares = args.family_allocation == "least-squares"
+        if args.min_power_scales is None:
+            args.min_power_scales = ",".join(str(s) for s in DEFAULT_MIN_POWER_SCALES) \
+                if least_squares else ""
         min_power_scales = parse_scales(args.min_power_scales, "--min-power-scales", True)
+        if min_power_scales and not least_squares:
+            raise ConfigError("--min-power-scales places min-power PIDs on the least-squares "
+                              "family: with --family-allocation min-power every PID is one")
         vehicle = load_vehicle("mola")
         power = PowerModel(vehicle.supply_voltage)
         family = {}
+        suffix = "" if least_squares else f", {args.family_allocation}"
         for label, path in (("tuned", TUNED_GAINS), ("attitude-stiff", STIFF_GAINS)):
             base = load_gains(path)
             for s in scales:
-                c = PIDController(vehicle, path)
+                name = f"PID {label} ×{s:g}{suffix}"
+                c = PIDController(vehicle, path, args.family_allocation)
                 c.pid.gains = base.with_twist_limit(s)
-                family[f"PID {label} ×{s:g}"] = point(c, vehicle, power)
-                print(f"front: PID {label} ×{s:g}: {family[f'PID {label} ×{s:g}']['power']:.1f} W",
-                      flush=True)
+                family[name] = point(c, vehicle, power)
+                print(f"front: {name}: {family[name]['power']:.1f} W", flush=True)
         allocated, twins = {}, {}
         for s in min_power_scales:
             name = f"PID tuned ×{s:g}, min-power"
@@ -102,11 +119,12 @@ def main(argv=None) -> int:
                     for n in args.policies.split(",") if n}
         out = Path(args.out)
         out.mkdir(parents=True, exist_ok=True)
-        text = report(family, policies, allocated, twins)
-        (out / "front.md").write_text(text)
-        figure(family, {**allocated, **policies}, out / "front.png")
+        stem = "front" if least_squares else "front_min_power"
+        text = report(family, policies, allocated, twins, args.family_allocation)
+        (out / f"{stem}.md").write_text(text)
+        figure(family, {**allocated, **policies}, out / f"{stem}.png", args.family_allocation)
         print(text)
-        print(f"front: wrote {out / 'front.md'} and {out / 'front.png'}")
+        print(f"front: wrote {out / f'{stem}.md'} and {out / f'{stem}.png'}")
         return 0
 
     return run_main("evaluation.front", body)
@@ -118,10 +136,15 @@ def twin_name(allocated_name: str) -> str:
 
 
 def report(family: dict, policies: dict, allocated: dict | None = None,
-           twins: dict | None = None) -> str:
+           twins: dict | None = None, family_allocation: str = "least-squares") -> str:
     allocated, twins = allocated or {}, twins or {}
-    lines = ["# The PID family's power-accuracy front on the 729 grid", "",
-             "Command: `make front`. ‖e_p‖ is the RMSE of the position error's norm.", "",
+    if family_allocation == "least-squares":
+        title, command = "", "make front"
+    else:
+        title = f", every PID with the {family_allocation} allocation"
+        command = f'make front ARGS="--family-allocation {family_allocation}"'
+    lines = [f"# The PID family's power-accuracy front on the 729 grid{title}", "",
+             f"Command: `{command}`. ‖e_p‖ is the RMSE of the position error's norm.", "",
              "| controller | power (W) | ‖e_p‖ RMSE (m) | x / y / z RMSE (m) | θ (rad) | t_s (s) "
              "| settled |", "|---|---|---|---|---|---|---|"]
     for name, r in {**family, **allocated, **policies}.items():
@@ -147,7 +170,8 @@ def report(family: dict, policies: dict, allocated: dict | None = None,
     return "\n".join(lines) + "\n"
 
 
-def figure(family: dict, policies: dict, path: Path) -> None:
+def figure(family: dict, policies: dict, path: Path,
+           family_allocation: str = "least-squares") -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -159,9 +183,9 @@ def figure(family: dict, policies: dict, path: Path) -> None:
         for gains, marker in (("tuned", "o-"), ("attitude-stiff", "s-")):
             members = [(n, r) for n, r in family.items() if f"PID {gains} " in n]
             ax.plot([r[key] for _, r in members], [r["power"] for _, r in members], marker,
-                    label=f"PID {gains}, ν_max × 0.4-1.2", alpha=0.8)
+                    label=f"PID {gains}, ν_max × 0.4-1.2, {family_allocation}", alpha=0.8)
             for n, r in members[:: max(1, len(members) // 4)]:
-                ax.annotate(n.split("×")[1], (r[key], r["power"]), fontsize=7,
+                ax.annotate(n.split("×")[1].split(",")[0], (r[key], r["power"]), fontsize=7,
                             textcoords="offset points", xytext=(3, 3))
         for n, r in policies.items():
             ax.plot(r[key], r["power"], "^" if "min-power" in n else "*", markersize=11,

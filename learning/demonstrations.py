@@ -151,7 +151,7 @@ class Demonstrations:
     def pairs(self) -> tuple[np.ndarray, np.ndarray]:
         """(observation, PID action) rows for behaviour cloning."""
         return (self.obs.reshape(-1, self.obs.shape[-1]),
-                self.expert_action.reshape(-1, task.ACT_DIM))
+                self.expert_action.reshape(-1, self.expert_action.shape[-1]))
 
     def episode_returns(self) -> np.ndarray:
         """Return of every episode (episodes × envs values)."""
@@ -190,7 +190,7 @@ def collect(env_config: EnvConfig, n_envs: int, episodes_per_env: int, seed: int
     T = episodes_per_env * steps
     obs = np.empty((T, n_envs, env_config.obs_dim), np.float32)
     next_obs = np.empty_like(obs)
-    action = np.empty((T, n_envs, task.ACT_DIM), np.float32)
+    action = np.empty((T, n_envs, env_config.action_dim), np.float32)
     expert_action = np.empty_like(action)
     reward = np.empty((T, n_envs), np.float32)
     truncated = np.zeros((T, n_envs), bool)
@@ -204,7 +204,9 @@ def collect(env_config: EnvConfig, n_envs: int, episodes_per_env: int, seed: int
             obs[t] = batch.observe()
             pwm = controller.act(s.position, s.quaternion, s.nu, batch.goal,
                                  task.GOAL_QUATERNION)
-            expert_action[t] = batch.expert_label(task.pwm_to_action(pwm))
+            # a wrench residual labels from the wrench the demonstrator allocated
+            wrench = getattr(getattr(controller, "pid", None), "last_tau", None)
+            expert_action[t] = batch.expert_label(task.pwm_to_action(pwm), wrench)
             action[t] = expert_action[t] if learner is None else learner(obs[t])
             reward[t], truncated[t] = batch.step(action[t])
             next_obs[t] = batch.observe()

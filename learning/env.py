@@ -22,14 +22,9 @@ from auvstack.errors import ConfigError
 from auvstack.t200 import PWM_MAX
 from auvstack.vehicle import Vehicle, load_vehicle
 from controller_node import task
+from controller_node.allocation import ALLOCATIONS
 from controller_node.pid import load_gains
-from controller_node.residual import (
-    MAX_SCALE,
-    ResidualBase,
-    ResidualSpec,
-    applied_action,
-    residual_label,
-)
+from controller_node.residual import MAX_SCALE, SPACES, ResidualBase, ResidualSpec
 from learning import REPO_ROOT
 from power_monitor.model import PowerModel
 
@@ -80,27 +75,39 @@ class EnvConfig:
     #: the asymmetric actor-critic of Pinto et al. 2018. The environment's observation is
     #: then the policy's entries followed by ``PRIVILEGED_DIM`` more.
     critic_observation: str = "actor"
-    #: ``{gains: PATH, scale: κ, twist_limit_scale: s}``: the policy flies a residual on
-    #: top of the PID with the gains file PATH (repository-relative), its ν_max × s
-    #: (default 1): a = clip(a_PID + κ a_π, −1, 1), and observes a_PID after the
-    #: ``observation``'s entries (controller_node.residual). ``None``: the policy alone.
+    #: ``{gains: PATH, scale: κ, twist_limit_scale: s, space: S, allocation: A}``: the
+    #: policy flies a residual on top of the PID with the gains file PATH
+    #: (repository-relative), its ν_max × s (default 1). Space ``pwm`` (the default):
+    #: a = clip(a_PID + κ a_π, −1, 1), observing a_PID; ``wrench``: the PID's wrench
+    #: + κ a_π ⊙ τ_max, flown by allocation A (default least-squares), observing
+    #: τ_PID / τ_max; either after the ``observation``'s entries
+    #: (controller_node.residual). ``None``: the policy alone.
     residual: dict | None = None
 
     @property
     def policy_obs_dim(self) -> int:
         """Entries of the policy's observation (the runtime's, task.OBSERVATIONS, + the
         base PID's action for a residual policy)."""
-        return task.OBSERVATIONS[self.observation] + (task.ACT_DIM if self.residual else 0)
+        spec = self.residual_spec()
+        return task.OBSERVATIONS[self.observation] + (0 if spec is None else spec.base_dim)
+
+    @property
+    def action_dim(self) -> int:
+        """Entries of the policy's output: one per thruster, or one per DOF for a wrench
+        residual."""
+        spec = self.residual_spec()
+        return task.ACT_DIM if spec is None else spec.action_dim
 
     def residual_spec(self) -> ResidualSpec | None:
-        """The residual's base PID (ν_max scale applied) and κ, as its policy records them;
-        None without ``residual``."""
+        """The residual's base PID (ν_max scale applied), κ, space and allocation, as its
+        policy records them; None without ``residual``."""
         if self.residual is None:
             return None
         r = self.residual
         gains = load_gains(REPO_ROOT / r["gains"]).with_twist_limit(
             r.get("twist_limit_scale", 1.0))
-        return ResidualSpec(gains, float(r["scale"]))
+        return ResidualSpec(gains, float(r["scale"]), r.get("space", "pwm"),
+                            r.get("allocation", "least-squares"))
 
     @property
     def weights(self) -> task.RewardWeights:
@@ -154,10 +161,16 @@ class EnvConfig:
 
     def _validate_residual(self) -> None:
         r = self.residual
-        expected = ("must be {gains: PATH, scale: κ[, twist_limit_scale: s]}: a PID gains "
-                    f"file relative to the repository, 0 < κ <= {MAX_SCALE}, s > 0")
+        expected = ("must be {gains: PATH, scale: κ[, twist_limit_scale: s, space: S, "
+                    "allocation: A]}: a PID gains file relative to the repository, "
+                    f"0 < κ <= {MAX_SCALE}, s > 0, S one of {list(SPACES)}, A one of "
+                    f"{list(ALLOCATIONS)} (least-squares for space pwm)")
         if not (isinstance(r, dict) and {"gains", "scale"} <= set(r)
-                and set(r) <= {"gains", "scale", "twist_limit_scale"}):
+                and set(r) <= {"gains", "scale", "twist_limit_scale", "space", "allocation"}):
+            raise ValueError(f"residual {expected}, got {r!r}")
+        space, allocation = r.get("space", "pwm"), r.get("allocation", "least-squares")
+        if space not in SPACES or allocation not in ALLOCATIONS or (
+                space == "pwm" and allocation != "least-squares"):
             raise ValueError(f"residual {expected}, got {r!r}")
         scale, twist = r["scale"], r.get("twist_limit_scale", 1.0)
         if not (_is_number(scale) and 0 < scale <= MAX_SCALE and _is_number(twist)
@@ -266,7 +279,7 @@ class AUVBatch:
         self.episode_delay = np.zeros(n)  # s, with ``latency``: this episode's steady part
         spec = config.residual_spec()
         self.base = None if spec is None else ResidualBase(self.vehicle, spec, n)
-        self.base_action = None if spec is None else np.zeros((n, task.ACT_DIM))
+        self.base_action = None if spec is None else np.zeros((n, spec.base_dim))
         self.model_entries = self._model_entries()
 
     def reset_indices(self, idx: np.ndarray) -> None:
@@ -320,17 +333,19 @@ class AUVBatch:
         low, high = self.config.actuation_delay_s
         return self.rng.uniform(low, high, self.n) if high > 0 else None
 
-    def expert_label(self, action: np.ndarray) -> np.ndarray:
+    def expert_label(self, action: np.ndarray, wrench: np.ndarray | None = None) -> np.ndarray:
         """A demonstrator's command ``action`` (N, 8) as the policy's output: itself, or
-        for a residual policy the residual that flies it on top of this step's base PID."""
+        for a residual policy the residual that flies it on top of this step's base PID
+        (a wrench residual's from the demonstrator's body ``wrench`` (N, 6))."""
         if self.base is None:
             return action
-        return residual_label(action, self.base_action, self.base.spec.scale)
+        return self.base.label(action, self.base_action, wrench)
 
     def step(self, action: np.ndarray):
-        action = np.clip(np.asarray(action, dtype=float).reshape(self.n, task.ACT_DIM), -1, 1)
+        action = np.clip(np.asarray(action, dtype=float).reshape(
+            self.n, self.config.action_dim), -1, 1)
         if self.base is not None:  # what the thrusters fly: the PID's command + κ a_π
-            action = applied_action(self.base_action, action, self.base.spec.scale)
+            action = self.base.applied(self.base_action, action)
         if self.integral is not None:  # the error of the state the action was chosen in
             s = self.state
             self.integral = task.integrate_error(self.integral, s.position, s.quaternion,
@@ -376,7 +391,7 @@ class AUVVecEnv(VecEnv):
     def __init__(self, n: int, config: EnvConfig | None = None, seed: int | None = None):
         self.batch = AUVBatch(n, config or EnvConfig(), seed)
         obs_space = gym.spaces.Box(-1.0, 1.0, (self.batch.config.obs_dim,), dtype=np.float32)
-        act_space = gym.spaces.Box(-1.0, 1.0, (task.ACT_DIM,), dtype=np.float32)
+        act_space = gym.spaces.Box(-1.0, 1.0, (self.batch.config.action_dim,), dtype=np.float32)
         super().__init__(n, obs_space, act_space)
         self._actions = None
 
@@ -436,7 +451,8 @@ class AUVEnv(gym.Env):
         self.batch = AUVBatch(1, self.config)
         self.observation_space = gym.spaces.Box(-1.0, 1.0, (self.config.obs_dim,),
                                                 dtype=np.float32)
-        self.action_space = gym.spaces.Box(-1.0, 1.0, (task.ACT_DIM,), dtype=np.float32)
+        self.action_space = gym.spaces.Box(-1.0, 1.0, (self.config.action_dim,),
+                                           dtype=np.float32)
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)

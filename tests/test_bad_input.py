@@ -63,6 +63,9 @@ def test_non_physical_centre_of_gravity_is_rejected(tmp_path):
     (["-m", "learning.train", "--config", "/tmp/none.yaml"], "none.yaml"),
     (["-m", "auvstack.recorder", "/nonexistent/dir/x.lcmlog"], "/nonexistent/dir"),
     (["-m", "auvstack.recorder", "--flush-interval", "0", "/tmp/x.lcmlog"], "--flush-interval"),
+    (["-m", "evaluation.front", "--family-allocation", "cheapest"], "--family-allocation"),
+    (["-m", "evaluation.front", "--family-allocation", "min-power", "--min-power-scales", "0.7"],
+     "--min-power-scales"),
 ])
 def test_cli_errors_are_one_line_and_exit_2(args, needle):
     r = run_cli(*args)

@@ -20,16 +20,21 @@ from learning.env import AUVBatch, EnvConfig
 GAINS = "learning/config/pid_demo_hp_robust.yaml"
 
 
-def residual_env(n: int, scale: float = 0.5, twist: float = 1.0, seed: int = 3) -> AUVBatch:
+WRENCH = {"space": "wrench", "allocation": "min-power"}
+
+
+def residual_env(n: int, scale: float = 0.5, twist: float = 1.0, seed: int = 3,
+                 **space) -> AUVBatch:
     return AUVBatch(n, EnvConfig(observation="integral", start_distribution="paper",
                                  residual={"gains": GAINS, "scale": scale,
-                                           "twist_limit_scale": twist}), seed=seed)
+                                           "twist_limit_scale": twist, **space}), seed=seed)
 
 
 def random_policy(n_inputs: int, spec: ResidualSpec, seed: int = 0) -> MLPPolicy:
     rng = np.random.default_rng(seed)
+    n_out = spec.action_dim
     return MLPPolicy([(rng.normal(0, 0.3, (32, n_inputs)), np.zeros(32)),
-                      (rng.normal(0, 0.3, (8, 32)), np.zeros(8))],
+                      (rng.normal(0, 0.3, (n_out, 32)), np.zeros(n_out))],
                      {"residual": spec.to_dict()})
 
 
@@ -70,13 +75,68 @@ def test_the_env_flies_the_clipped_sum_and_labels_a_demonstrator_in_residual_ter
                                atol=1e-12)
 
 
-def test_the_runtime_controller_flies_a_residual_policy_as_the_env_does():
+def test_a_zero_wrench_residual_flies_the_min_power_pid_and_its_flights_label_zero():
+    """Space wrench: at a_π = 0 the thrusters fly the base PID with the min-power
+    allocation, to the last bit, and that PID's own flights label a_π = 0 exactly."""
+    batch = residual_env(6, twist=0.7, **WRENCH)
+    batch.reset_indices(np.arange(6))
+    assert batch.config.action_dim == 6 and batch.base_action.shape == (6, 6)
+    pid = PIDController(batch.vehicle, GAINS, "min-power")
+    pid.pid.gains = load_gains(GAINS).with_twist_limit(0.7)
+    pid.reset(6)
+    least_squares = PIDController(batch.vehicle, GAINS)
+    least_squares.pid.gains = pid.pid.gains
+    least_squares.reset(6)
+    for _ in range(80):
+        s = batch.state
+        expected = pid.act(s.position, s.quaternion, s.nu, batch.goal, task.GOAL_QUATERNION)
+        ls = least_squares.act(s.position, s.quaternion, s.nu, batch.goal,
+                               task.GOAL_QUATERNION)
+        np.testing.assert_allclose(batch.observe()[:, -6:],
+                                   pid.pid.last_tau / load_gains(GAINS).inner.output_limit,
+                                   atol=1e-6)
+        label = batch.expert_label(task.pwm_to_action(expected), pid.pid.last_tau)
+        np.testing.assert_array_equal(label, np.zeros((6, 6)))
+        batch.step(label)
+        np.testing.assert_allclose(task.action_to_pwm(batch.prev_action), expected, atol=1e-9)
+    assert not np.allclose(ls, expected)  # the allocation is min-power's, not least squares'
+
+
+def test_a_wrench_residual_flies_the_clipped_wrench_by_its_allocation():
+    """τ = clip(τ_PID + κ a_π ⊙ τ_max, ±τ_max) through the min-power allocator: the thrust
+    the thrusters give adds up to that wrench, scaled into their limits (direction kept)."""
+    from controller_node.allocation import Allocator
+
+    batch = residual_env(3, scale=0.5, **WRENCH)
+    batch.reset_indices(np.arange(3))
+    base = batch.base_action.copy()
+    residual = np.array([[1.0] * 6, [-1.0] * 6, [0.05, -0.02, 0.03, 0.0, 0.01, -0.01]])
+    batch.step(residual)
+    tau_max = load_gains(GAINS).inner.output_limit
+    tau = np.clip(base + 0.5 * residual, -1, 1) * tau_max
+    allocator = Allocator(batch.vehicle, "min-power")
+    np.testing.assert_allclose(task.action_to_pwm(batch.prev_action), allocator.pwm(tau),
+                               atol=1e-9)
+    given = allocator.forces(tau) @ batch.vehicle.T.T
+    share = np.sum(given * tau, axis=-1) / np.sum(tau * tau, axis=-1)
+    assert np.all((share > 0.05) & (share <= 1 + 1e-9))
+    np.testing.assert_allclose(given, share[:, None] * tau, atol=1e-6)
+    target = np.clip(batch.base_action + 0.1, -1, 1)
+    np.testing.assert_allclose(batch.base_action + 0.5 * batch.expert_label(
+        np.zeros((3, 8)), target * tau_max), target, atol=1e-12)
+    with pytest.raises(ValueError, match="needs the demonstrator's wrench"):
+        batch.expert_label(np.zeros((3, 8)))
+
+
+@pytest.mark.parametrize("space", [{}, WRENCH], ids=["pwm", "wrench"])
+def test_the_runtime_controller_flies_a_residual_policy_as_the_env_does(space):
     """PolicyController rebuilds the base PID from the policy's record and takes the env's
     observations step for step; the PWM is the env's applied action."""
-    batch = residual_env(5, scale=0.4)
+    batch = residual_env(5, scale=0.4, **space)
     batch.reset_indices(np.arange(5))
     policy = random_policy(batch.config.policy_obs_dim, batch.config.residual_spec())
     assert policy.observation == "integral" and policy.residual.scale == 0.4
+    assert policy.residual.space == space.get("space", "pwm")
     controller = PolicyController(policy, vehicle=batch.vehicle)
     controller.reset(5)
     for _ in range(50):
@@ -116,9 +176,20 @@ def test_a_residual_policy_file_carries_its_base_pid_and_refuses_a_broken_record
         MLPPolicy([(np.zeros((8, 20)), np.zeros(8))], {"residual": spec.to_dict()})
     with pytest.raises(ConfigError, match="needs the vehicle"):
         PolicyController(policy)
+    wrench = {**spec.to_dict(), **WRENCH}
+    with pytest.raises(ConfigError, match="a wrench residual 6"):
+        MLPPolicy([(np.zeros((8, 26)), np.zeros(8))], {"residual": wrench})
+    for key, value in (("space", "torque"), ("allocation", "cheapest")):
+        bad = {**wrench, key: value}
+        with pytest.raises(ConfigError, match=rf"bad\.safetensors.*residual\.{key}"):
+            MLPPolicy.load(write({"residual": bad}, "bad.safetensors"))
+    with pytest.raises(ConfigError, match="residual.allocation"):
+        MLPPolicy.load(write({"residual": {**spec.to_dict(), "allocation": "min-power"}},
+                             "bad.safetensors"))
 
 
-def test_a_residual_training_run_exports_a_policy_the_runtime_flies(tmp_path):
+@pytest.mark.parametrize("space", [{}, WRENCH], ids=["pwm", "wrench"])
+def test_a_residual_training_run_exports_a_policy_the_runtime_flies(tmp_path, space):
     """A seconds-long residual run seeded with its PID's flights: its export and its
     snapshots record the base PID, and the runtime flies the trained actor's a_π on top
     of that PID, as the environment does."""
@@ -132,7 +203,7 @@ def test_a_residual_training_run_exports_a_policy_the_runtime_flies(tmp_path):
                          demonstrations={**demos, "episodes_per_env": 1, "bc_steps": 300,
                                          "actor_frozen_env_steps": 200},
                          env={"reward": "tqc-hp", "reward_scale": 0.1,
-                              "residual": {"gains": GAINS, "scale": 0.5}})
+                              "residual": {"gains": GAINS, "scale": 0.5, **space}})
     cfg = train.load_config(str(path))
     out = train.train(cfg, tmp_path / "run")
     meta = json.loads((out / "meta.json").read_text())

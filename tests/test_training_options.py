@@ -36,6 +36,12 @@ from power_monitor.model import PowerModel
     ("env.residual={gains: learning/config/pid_demo_hp.yaml, scale: 3}", "env.residual"),
     ("env.residual={gains: learning/config/pid_demo_hp.yaml}", "env.residual"),
     ("env.residual={gains: learning/config/train_tqc_hp.yaml, scale: 0.5}", "env.residual"),
+    ("env.residual={gains: learning/config/pid_demo_hp.yaml, scale: 0.5, space: torque}",
+     "env.residual"),
+    ("env.residual={gains: learning/config/pid_demo_hp.yaml, scale: 0.5, space: wrench, "
+     "allocation: cheapest}", "env.residual"),
+    ("env.residual={gains: learning/config/pid_demo_hp.yaml, scale: 0.5, "
+     "allocation: min-power}", "env.residual"),
 ])
 def test_a_bad_training_option_exits_2_with_one_line(override, needle):
     r = run_cli("-m", "learning.train", "--config", "learning/config/train_tqc_hp.yaml",
