@@ -23,6 +23,7 @@ so that the watts the allocator saves are not credited to what it learned.
 
 from __future__ import annotations
 
+import shlex
 import sys
 from pathlib import Path
 
@@ -51,6 +52,35 @@ def point(controller, vehicle, power) -> dict:
             "settled": s["settled"], **{k: s[k][0] for k in FIVE}}
 
 
+def fly(job: tuple) -> dict:
+    """One row of the front: ``("pid", gains_path, scale, allocation)`` or
+    ``("policy", spec)``, flown on the grid (a top-level function: ``--jobs`` runs it in
+    worker processes)."""
+    vehicle = load_vehicle("mola")
+    power = PowerModel(vehicle.supply_voltage)
+    if job[0] == "pid":
+        _, path, scale, allocation = job
+        c = PIDController(vehicle, path, allocation)
+        c.pid.gains = load_gains(path).with_twist_limit(scale)
+        return point(c, vehicle, power)
+    return point(load_controller(job[1], vehicle), vehicle, power)
+
+
+def policy_label(spec: str) -> str:
+    """A shipped policy's name as Table II writes it; a trained run's ``policy.safetensors``
+    as its sweep and trial folders (``residual-wrench-ea/base-seed1``); another file as
+    its stem."""
+    from evaluation.__main__ import LABELS
+
+    if spec in LABELS:
+        return LABELS[spec]
+    path = Path(spec)
+    if path.suffix != ".safetensors":
+        return spec
+    return f"{path.parent.parent.name}/{path.parent.name}" if path.stem == "policy" \
+        else path.stem
+
+
 def beyond(policy: dict, pid: dict) -> bool:
     """The policy draws no more power than ``pid`` and beats it in all five metrics."""
     return policy["power"] <= pid["power"] and all(policy[k] < pid[k] for k in FIVE)
@@ -70,6 +100,8 @@ def main(argv=None) -> int:
     p.add_argument("--family-allocation", default="least-squares", choices=ALLOCATIONS,
                    help="the allocation every PID of the family flies (default "
                         "least-squares; min-power writes front_min_power.md / .png)")
+    p.add_argument("--jobs", type=int, default=1,
+                   help="worker processes flying the rows side by side (default 1)")
     p.add_argument("--out", default=str(RUNS_DIR / "eval"), help="output folder")
     args = p.parse_args(argv)
 
@@ -92,35 +124,41 @@ def main(argv=None) -> int:
         if min_power_scales and not least_squares:
             raise ConfigError("--min-power-scales places min-power PIDs on the least-squares "
                               "family: with --family-allocation min-power every PID is one")
-        vehicle = load_vehicle("mola")
-        power = PowerModel(vehicle.supply_voltage)
-        family = {}
+        if args.jobs < 1:
+            raise ConfigError(f"--jobs {args.jobs}: must be at least 1")
         suffix = "" if least_squares else f", {args.family_allocation}"
+        jobs = []  # (group, row name, what to fly), in the table's order
         for label, path in (("tuned", TUNED_GAINS), ("attitude-stiff", STIFF_GAINS)):
-            base = load_gains(path)
             for s in scales:
-                name = f"PID {label} ×{s:g}{suffix}"
-                c = PIDController(vehicle, path, args.family_allocation)
-                c.pid.gains = base.with_twist_limit(s)
-                family[name] = point(c, vehicle, power)
-                print(f"front: {name}: {family[name]['power']:.1f} W", flush=True)
-        allocated, twins = {}, {}
+                jobs.append(("family", f"PID {label} ×{s:g}{suffix}",
+                             ("pid", path, s, args.family_allocation)))
         for s in min_power_scales:
             name = f"PID tuned ×{s:g}, min-power"
-            gains = load_gains(TUNED_GAINS).with_twist_limit(s)
-            for allocation, into in (("min-power", allocated), ("least-squares", twins)):
-                c = PIDController(vehicle, TUNED_GAINS, allocation)
-                c.pid.gains = gains
-                into[name] = point(c, vehicle, power)
-            print(f"front: {name}: {allocated[name]['power']:.1f} W", flush=True)
-        from evaluation.__main__ import LABELS
+            jobs.append(("allocated", name, ("pid", TUNED_GAINS, s, "min-power")))
+            jobs.append(("twins", name, ("pid", TUNED_GAINS, s, "least-squares")))
+        for spec in (n for n in args.policies.split(",") if n):
+            load_controller(spec, load_vehicle("mola"))  # a bad one fails before any flight
+            jobs.append(("policies", policy_label(spec), ("policy", spec)))
+        if args.jobs == 1:
+            flown = map(fly, (job for _, _, job in jobs))
+        else:
+            from concurrent.futures import ProcessPoolExecutor
 
-        policies = {LABELS.get(n, n): point(load_controller(n, vehicle), vehicle, power)
-                    for n in args.policies.split(",") if n}
+            pool = ProcessPoolExecutor(args.jobs)
+            flown = pool.map(fly, [job for _, _, job in jobs])
+        rows = {group: {} for group in ("family", "allocated", "twins", "policies")}
+        for (group, name, _), row in zip(jobs, flown, strict=True):
+            rows[group][name] = row
+            print(f"front: {name}{' (least squares)' if group == 'twins' else ''}: "
+                  f"{row['power']:.1f} W", flush=True)
+        if args.jobs > 1:
+            pool.shutdown()
+        family, allocated, twins, policies = rows.values()
         out = Path(args.out)
         out.mkdir(parents=True, exist_ok=True)
         stem = "front" if least_squares else "front_min_power"
-        text = report(family, policies, allocated, twins, args.family_allocation)
+        text = report(family, policies, allocated, twins, args.family_allocation,
+                      command_line(sys.argv[1:] if argv is None else list(argv)))
         (out / f"{stem}.md").write_text(text)
         figure(family, {**allocated, **policies}, out / f"{stem}.png", args.family_allocation)
         print(text)
@@ -135,14 +173,29 @@ def twin_name(allocated_name: str) -> str:
     return allocated_name.split(", ")[0]
 
 
+def command_line(argv: list[str]) -> str:
+    """The make command that writes this report: ``make front`` with ``argv``, less the
+    options that change only where and how fast it runs (``--out``, ``--jobs``)."""
+    kept, skip = [], False
+    for arg in argv:
+        if skip:
+            skip = False
+        elif arg in ("--out", "--jobs"):
+            skip = True
+        elif not arg.startswith(("--out=", "--jobs=")):
+            kept.append(shlex.quote(arg))
+    return "make front" + (f' ARGS="{" ".join(kept)}"' if kept else "")
+
+
 def report(family: dict, policies: dict, allocated: dict | None = None,
-           twins: dict | None = None, family_allocation: str = "least-squares") -> str:
+           twins: dict | None = None, family_allocation: str = "least-squares",
+           command: str | None = None) -> str:
     allocated, twins = allocated or {}, twins or {}
-    if family_allocation == "least-squares":
-        title, command = "", "make front"
-    else:
-        title = f", every PID with the {family_allocation} allocation"
-        command = f'make front ARGS="--family-allocation {family_allocation}"'
+    title = "" if family_allocation == "least-squares" else \
+        f", every PID with the {family_allocation} allocation"
+    if command is None:
+        command = command_line([] if family_allocation == "least-squares"
+                               else ["--family-allocation", family_allocation])
     lines = [f"# The PID family's power-accuracy front on the 729 grid{title}", "",
              f"Command: `{command}`. ‖e_p‖ is the RMSE of the position error's norm.", "",
              "| controller | power (W) | ‖e_p‖ RMSE (m) | x / y / z RMSE (m) | θ (rad) | t_s (s) "

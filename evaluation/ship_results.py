@@ -25,7 +25,8 @@ from auvstack.errors import ConfigError
 
 SHIPPED = ("table2.md", "episodes.csv", "summary.json", "energy_polynomial_vs_table.md",
            "robustness.md", "goals_table.md", "goals_episodes.csv", "eval_lcm.json",
-           "front.md", "front.png", "fig3_episode.png", "fig4_trajectory3d.png",
+           "front.md", "front.png", "front_min_power.md", "front_min_power.png",
+           "fig3_episode.png", "fig4_trajectory3d.png",
            "fig5_power.png", "training_curves.png")
 RESULTS = REPO_ROOT / "results"
 

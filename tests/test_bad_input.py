@@ -64,6 +64,7 @@ def test_non_physical_centre_of_gravity_is_rejected(tmp_path):
     (["-m", "auvstack.recorder", "/nonexistent/dir/x.lcmlog"], "/nonexistent/dir"),
     (["-m", "auvstack.recorder", "--flush-interval", "0", "/tmp/x.lcmlog"], "--flush-interval"),
     (["-m", "evaluation.front", "--family-allocation", "cheapest"], "--family-allocation"),
+    (["-m", "evaluation.front", "--jobs", "0"], "--jobs"),
     (["-m", "evaluation.front", "--family-allocation", "min-power", "--min-power-scales", "0.7"],
      "--min-power-scales"),
 ])

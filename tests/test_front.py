@@ -1,0 +1,48 @@
+"""The front's report (evaluation.front): which PIDs a controller is beyond, the family
+it is judged against, and the names of its rows."""
+
+from __future__ import annotations
+
+from evaluation.front import FIVE, beyond, command_line, policy_label, report
+
+
+def row(power: float, value: float) -> dict:
+    return {"power": power, "rmse": value, "settled": 729, **{k: value for k in FIVE}}
+
+
+def test_beyond_needs_no_more_power_and_all_five_metrics_better():
+    pid = row(100.0, 0.5)
+    assert beyond(row(99.0, 0.4), pid) and beyond(row(100.0, 0.4), pid)
+    assert not beyond(row(101.0, 0.4), pid)  # more power
+    one_worse = {**row(99.0, 0.4), "rmse_z": 0.6}
+    assert not beyond(one_worse, pid)
+    assert not beyond(row(99.0, 0.5), pid)  # a tie is not a win
+
+
+def test_the_report_names_the_family_and_every_pid_a_controller_is_beyond():
+    family = {"PID tuned ×0.7, min-power": row(92.0, 0.5),
+              "PID tuned ×0.8, min-power": row(105.0, 0.45),
+              "PID tuned ×1, min-power": row(128.0, 0.3)}
+    text = report(family, {"a/base-seed1": row(95.0, 0.44), "b": row(95.0, 0.2)},
+                  family_allocation="min-power")
+    assert "every PID with the min-power allocation" in text
+    assert '`make front ARGS="--family-allocation min-power"`' in text
+    assert ("- a/base-seed1 is beyond 1 of the 3 PIDs: it draws no more power and beats "
+            "each in x, y, z, θ and t_s: PID tuned ×0.8, min-power.") in text
+    assert "- b is beyond 2 of the 3 PIDs" in text
+    assert "# The PID family's power-accuracy front on the 729 grid\n" in report(family, {})
+
+
+def test_rows_are_named_as_table_two_and_the_sweeps_name_them():
+    assert policy_label("tqc-ea-robust") == "TQC-EA robust"
+    assert policy_label("runs/sweeps/residual-wrench-ea/base-seed2/policy.safetensors") == \
+        "residual-wrench-ea/base-seed2"
+    assert policy_label("models/mine.safetensors") == "mine"
+
+
+def test_the_report_names_the_command_that_wrote_it_less_where_and_how_fast():
+    argv = ["--family-allocation", "min-power", "--jobs", "2", "--policies",
+            "runs/a/base-seed1/policy.safetensors", "--out=runs/x"]
+    assert command_line(argv) == ('make front ARGS="--family-allocation min-power '
+                                  '--policies runs/a/base-seed1/policy.safetensors"')
+    assert command_line(["--out", "runs/x"]) == "make front"
