@@ -24,7 +24,13 @@ from auvstack.vehicle import Vehicle, load_vehicle
 from controller_node import task
 from controller_node.allocation import ALLOCATIONS
 from controller_node.pid import load_gains
-from controller_node.residual import MAX_SCALE, SPACES, ResidualBase, ResidualSpec
+from controller_node.residual import (
+    MAX_SCALE,
+    SPACES,
+    WRENCH_DIM,
+    ResidualBase,
+    ResidualSpec,
+)
 from learning import REPO_ROOT
 from power_monitor.model import PowerModel
 
@@ -88,15 +94,15 @@ class EnvConfig:
     def policy_obs_dim(self) -> int:
         """Entries of the policy's observation (the runtime's, task.OBSERVATIONS, + the
         base PID's action for a residual policy)."""
-        spec = self.residual_spec()
-        return task.OBSERVATIONS[self.observation] + (0 if spec is None else spec.base_dim)
+        base = 0 if self.residual is None else self.action_dim  # a_PID, or τ_PID / τ_max
+        return task.OBSERVATIONS[self.observation] + base
 
     @property
     def action_dim(self) -> int:
         """Entries of the policy's output: one per thruster, or one per DOF for a wrench
         residual."""
-        spec = self.residual_spec()
-        return task.ACT_DIM if spec is None else spec.action_dim
+        space = "pwm" if self.residual is None else self.residual.get("space", "pwm")
+        return WRENCH_DIM if space == "wrench" else task.ACT_DIM
 
     def residual_spec(self) -> ResidualSpec | None:
         """The residual's base PID (ν_max scale applied), κ, space and allocation, as its
@@ -256,6 +262,7 @@ class AUVBatch:
         config.validate()
         self.n = n
         self.config = config
+        self.action_dim = config.action_dim  # the policy's outputs (a_π for a residual)
         self.vehicle = load_vehicle(config.vehicle)
         self.params = dynamics.make_params(self.vehicle, n)
         self.nominal_params = dynamics.make_params(self.vehicle, 1)
@@ -342,8 +349,8 @@ class AUVBatch:
         return self.base.label(action, self.base_action, wrench)
 
     def step(self, action: np.ndarray):
-        action = np.clip(np.asarray(action, dtype=float).reshape(
-            self.n, self.config.action_dim), -1, 1)
+        action = np.clip(np.asarray(action, dtype=float).reshape(self.n, self.action_dim),
+                         -1, 1)
         if self.base is not None:  # what the thrusters fly: the PID's command + κ a_π
             action = self.base.applied(self.base_action, action)
         if self.integral is not None:  # the error of the state the action was chosen in
