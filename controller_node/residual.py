@@ -49,6 +49,12 @@ SPACES = ("pwm", "wrench")
 WRENCH_DIM = 6
 
 
+def policy_action_dim(space: str) -> int:
+    """Entries of a residual policy's output a_π in ``space``: one per thruster (``pwm``),
+    or one per DOF (``wrench``)."""
+    return WRENCH_DIM if space == "wrench" else task.ACT_DIM
+
+
 def check_space(space: str) -> str:
     """``space`` if it is one of :data:`SPACES`; else a ConfigError naming it."""
     if space not in SPACES:
@@ -77,7 +83,7 @@ class ResidualSpec:
     @property
     def action_dim(self) -> int:
         """Entries of the policy's output a_π: one per thruster, or one per DOF."""
-        return task.ACT_DIM if self.space == "pwm" else WRENCH_DIM
+        return policy_action_dim(self.space)
 
     @property
     def base_dim(self) -> int:

@@ -23,6 +23,7 @@ so that the watts the allocator saves are not credited to what it learned.
 
 from __future__ import annotations
 
+import functools
 import shlex
 import sys
 from pathlib import Path
@@ -52,12 +53,18 @@ def point(controller, vehicle, power) -> dict:
             "settled": s["settled"], **{k: s[k][0] for k in FIVE}}
 
 
+@functools.cache
+def _vehicle_and_power():
+    """MOLA and its power model, once per process (each ``--jobs`` worker its own)."""
+    vehicle = load_vehicle("mola")
+    return vehicle, PowerModel(vehicle.supply_voltage)
+
+
 def fly(job: tuple) -> dict:
     """One row of the front: ``("pid", gains_path, scale, allocation)`` or
     ``("policy", spec)``, flown on the grid (a top-level function: ``--jobs`` runs it in
     worker processes)."""
-    vehicle = load_vehicle("mola")
-    power = PowerModel(vehicle.supply_voltage)
+    vehicle, power = _vehicle_and_power()
     if job[0] == "pid":
         _, path, scale, allocation = job
         c = PIDController(vehicle, path, allocation)

@@ -27,9 +27,9 @@ from controller_node.pid import load_gains
 from controller_node.residual import (
     MAX_SCALE,
     SPACES,
-    WRENCH_DIM,
     ResidualBase,
     ResidualSpec,
+    policy_action_dim,
 )
 from learning import REPO_ROOT
 from power_monitor.model import PowerModel
@@ -101,8 +101,8 @@ class EnvConfig:
     def action_dim(self) -> int:
         """Entries of the policy's output: one per thruster, or one per DOF for a wrench
         residual."""
-        space = "pwm" if self.residual is None else self.residual.get("space", "pwm")
-        return WRENCH_DIM if space == "wrench" else task.ACT_DIM
+        return policy_action_dim("pwm" if self.residual is None
+                                 else self.residual.get("space", "pwm"))
 
     def residual_spec(self) -> ResidualSpec | None:
         """The residual's base PID (ν_max scale applied), κ, space and allocation, as its
@@ -174,19 +174,20 @@ class EnvConfig:
         if not (isinstance(r, dict) and {"gains", "scale"} <= set(r)
                 and set(r) <= {"gains", "scale", "twist_limit_scale", "space", "allocation"}):
             raise ValueError(f"residual {expected}, got {r!r}")
-        space, allocation = r.get("space", "pwm"), r.get("allocation", "least-squares")
-        if space not in SPACES or allocation not in ALLOCATIONS or (
-                space == "pwm" and allocation != "least-squares"):
-            raise ValueError(f"residual {expected}, got {r!r}")
         scale, twist = r["scale"], r.get("twist_limit_scale", 1.0)
         if not (_is_number(scale) and 0 < scale <= MAX_SCALE and _is_number(twist)
                 and twist > 0 and isinstance(r["gains"], str)
                 and (REPO_ROOT / r["gains"]).is_file()):
             raise ValueError(f"residual {expected}, got {r!r}")
         try:
-            load_gains(REPO_ROOT / r["gains"])
+            gains = load_gains(REPO_ROOT / r["gains"])
         except ConfigError as err:
             raise ValueError(f"residual.gains: {err}") from None
+        try:  # the spec's own rules for the space and its allocation
+            ResidualSpec(gains, float(scale), r.get("space", "pwm"),
+                         r.get("allocation", "least-squares"))
+        except ConfigError:
+            raise ValueError(f"residual {expected}, got {r!r}") from None
 
     def _validate_latency(self) -> None:
         lat = self.latency
