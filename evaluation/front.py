@@ -23,9 +23,11 @@ so that the watts the allocator saves are not credited to what it learned.
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import shlex
 import sys
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 from auvstack import REPO_ROOT, RUNS_DIR
@@ -144,22 +146,16 @@ def main(argv=None) -> int:
             jobs.append(("allocated", name, ("pid", TUNED_GAINS, s, "min-power")))
             jobs.append(("twins", name, ("pid", TUNED_GAINS, s, "least-squares")))
         for spec in (n for n in args.policies.split(",") if n):
-            load_controller(spec, load_vehicle("mola"))  # a bad one fails before any flight
+            load_controller(spec, _vehicle_and_power()[0])  # a bad one fails before any flight
             jobs.append(("policies", policy_label(spec), ("policy", spec)))
-        if args.jobs == 1:
-            flown = map(fly, (job for _, _, job in jobs))
-        else:
-            from concurrent.futures import ProcessPoolExecutor
-
-            pool = ProcessPoolExecutor(args.jobs)
-            flown = pool.map(fly, [job for _, _, job in jobs])
         rows = {group: {} for group in ("family", "allocated", "twins", "policies")}
-        for (group, name, _), row in zip(jobs, flown, strict=True):
-            rows[group][name] = row
-            print(f"front: {name}{' (least squares)' if group == 'twins' else ''}: "
-                  f"{row['power']:.1f} W", flush=True)
-        if args.jobs > 1:
-            pool.shutdown()
+        with (ProcessPoolExecutor(args.jobs) if args.jobs > 1
+              else contextlib.nullcontext()) as pool:
+            flown = (pool.map if pool else map)(fly, [job for _, _, job in jobs])
+            for (group, name, _), row in zip(jobs, flown, strict=True):
+                rows[group][name] = row
+                print(f"front: {name}{' (least squares)' if group == 'twins' else ''}: "
+                      f"{row['power']:.1f} W", flush=True)
         family, allocated, twins, policies = rows.values()
         out = Path(args.out)
         out.mkdir(parents=True, exist_ok=True)
