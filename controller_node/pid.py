@@ -126,6 +126,7 @@ class CascadedPID:
         self.int_inner = np.zeros((n, 6))
         self.prev_nu: np.ndarray | None = None
         self.last_tau = np.zeros((n, 6))
+        self.last_nu_d = np.zeros((n, 6))
 
     @staticmethod
     def pose_error_body(position, quaternion, goal_position, goal_quaternion) -> np.ndarray:
@@ -136,26 +137,44 @@ class CascadedPID:
         e_att = attitude_error(quaternion, np.broadcast_to(goal_quaternion, np.shape(quaternion)))
         return np.concatenate([e_body, e_att], axis=-1)
 
-    def _loop(self, g: LoopGains, err, integ, deriv_measure):
+    def _loop(self, g: LoopGains, err, integ, deriv_measure, limit=None):
         u_free = g.kp * err + g.ki * integ - g.kd * deriv_measure
-        u = np.clip(u_free, -g.output_limit, g.output_limit)
+        limit = g.output_limit if limit is None else limit
+        u = np.clip(u_free, -limit, limit)
         # Conditional integration: stop integrating into the saturated direction.
         saturated = (u != u_free) & (np.sign(err) == np.sign(u_free))
         integ = np.where(saturated, integ, integ + err * self.dt)
         integ = np.clip(integ, -g.integral_limit, g.integral_limit)
         return u, integ
 
-    def wrench(self, position, quaternion, nu, goal_position, goal_quaternion) -> np.ndarray:
+    def twist_command(self, position, quaternion, nu, goal_position, goal_quaternion,
+                      twist_limit=None) -> np.ndarray:
+        """The outer loop alone: ν_d = sat(Kp_o e_η + Ki_o ∫e_η dt − Kd_o ν, ν_max) (N, 6)
+        (Boré et al., eqs. 1-3), with ``twist_limit`` (N, 6) as each row's ν_max if
+        given; advances its integrator."""
         nu = np.asarray(nu, dtype=float)
         if self.int_outer.shape[0] != nu.shape[0]:
             self.reset(nu.shape[0])
         e_eta = self.pose_error_body(position, quaternion, goal_position, goal_quaternion)
-        nu_d, self.int_outer = self._loop(self.gains.outer, e_eta, self.int_outer, nu)
+        nu_d, self.int_outer = self._loop(self.gains.outer, e_eta, self.int_outer, nu,
+                                          twist_limit)
+        self.last_nu_d = nu_d
+        return nu_d
+
+    def wrench_for_twist(self, nu, nu_d) -> np.ndarray:
+        """The inner loop alone: τ = sat(Kp_i e_ν + Ki_i ∫e_ν dt − Kd_i ν̇, τ_max) (N, 6)
+        for the commanded twist ``nu_d``; advances its integrator and ν̇'s history."""
+        nu = np.asarray(nu, dtype=float)
         nu_dot = np.zeros_like(nu) if self.prev_nu is None else (nu - self.prev_nu) / self.dt
         self.prev_nu = nu.copy()
         tau, self.int_inner = self._loop(self.gains.inner, nu_d - nu, self.int_inner, nu_dot)
         self.last_tau = tau
         return tau
+
+    def wrench(self, position, quaternion, nu, goal_position, goal_quaternion) -> np.ndarray:
+        """Both loops: the body wrench τ (N, 6) for this control step."""
+        nu_d = self.twist_command(position, quaternion, nu, goal_position, goal_quaternion)
+        return self.wrench_for_twist(nu, nu_d)
 
     def step(self, position, quaternion, nu, goal_position, goal_quaternion) -> np.ndarray:
         tau = self.wrench(position, quaternion, nu, goal_position, goal_quaternion)

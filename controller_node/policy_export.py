@@ -43,8 +43,8 @@ def restamp(src: str | Path, dest: str | Path, metadata: dict) -> Path:
 
 class MLPPolicy:
     """A deterministic policy: obs (N, 20), or (N, 26) for the ``integral`` observation
-    (``controller_node.task``), each + 8 for a residual policy (+ 6 in the wrench space),
-    -> action (N, 8) in [-1, 1] (a wrench residual's (N, 6)), numpy only. A residual
+    (``controller_node.task``), each + 8 for a residual policy (+ 6 in the wrench and
+    twist spaces), -> action (N, 8) in [-1, 1] (those residuals' (N, 6)), numpy only. A residual
     policy's metadata holds its base PID (``residual``)."""
 
     def __init__(self, layers: list[tuple[np.ndarray, np.ndarray]], metadata: dict | None = None,
@@ -64,9 +64,10 @@ class MLPPolicy:
             raise ConfigError(f"model expects {self.obs_dim} observations: {err}",
                               source=source) from err
         outputs = self.layers[-1][0].shape[0]
-        if self.residual is not None and self.residual.space == "wrench":
+        if self.residual is not None and self.residual.space != "pwm":
             if outputs != self.residual.action_dim:
-                raise ConfigError(f"model outputs {outputs} actions, a wrench residual "
+                raise ConfigError(f"model outputs {outputs} actions, a "
+                                  f"{self.residual.space} residual "
                                   f"{self.residual.action_dim} (one per DOF)", source=source)
         elif outputs != task.ACT_DIM:
             raise ConfigError(f"model outputs {outputs} actions, "

@@ -1,7 +1,7 @@
 """Residual policies: a learned correction on top of a cascaded PID.
 
 Residual reinforcement learning (Johannink et al. 2019; Silver et al. 2018): the
-vehicle flies the PID's command plus a bounded learned term, in one of two spaces.
+vehicle flies the PID's command plus a bounded learned term, in one of three spaces.
 
 ``pwm`` (the default): the thrusters fly
 
@@ -18,6 +18,16 @@ allocation (``allocation``, :mod:`controller_node.allocation`):
 with a_π ∈ [−1, 1]⁶ and τ_max the inner loop's output limit; the policy observes
 τ_PID / τ_max. The policy then never has to learn how 8 thrusters share 6 DOF: with
 the min-power allocation the 2-D null space of T is the allocator's, not the policy's.
+
+``twist``: the correction acts on the twist the PID's outer loop commands (Boré et al.,
+eqs. 1-3), and the PID's inner loop and allocation fly it:
+
+    ν_d = ν_d,PID + κ · a_π ⊙ ν_max,    τ = inner loop(ν_d − ν),    PWM = A(τ),
+
+with a_π ∈ [−1, 1]⁶ and ν_max the outer loop's output limit (its ν_max scale applied),
+so |ν_d| ≤ (1 + κ) ν_max; the policy observes ν_d,PID / ν_max. It shapes how fast the
+vehicle goes where (the family's outer loop cruises at ν_max whatever the distance)
+while the inner loop keeps tracking, integrators and anti-windup included.
 
 Either way the policy observes the task's observation
 (:func:`controller_node.task.observation`) followed by its base's entries, the task's
@@ -45,14 +55,14 @@ from controller_node.allocation import ALLOCATIONS, check_allocation
 from controller_node.pid import CascadedPID, PIDGains, gains_from_dict
 
 MAX_SCALE = 2.0  # κ: beyond 2 the residual alone spans the whole command range twice
-SPACES = ("pwm", "wrench")
-WRENCH_DIM = 6
+SPACES = ("pwm", "wrench", "twist")
+DOF = 6
 
 
 def policy_action_dim(space: str) -> int:
     """Entries of a residual policy's output a_π in ``space``: one per thruster (``pwm``),
-    or one per DOF (``wrench``)."""
-    return WRENCH_DIM if space == "wrench" else task.ACT_DIM
+    or one per DOF (``wrench``, ``twist``)."""
+    return task.ACT_DIM if space == "pwm" else DOF
 
 
 def check_space(space: str) -> str:
@@ -65,7 +75,7 @@ def check_space(space: str) -> str:
 @dataclass(frozen=True)
 class ResidualSpec:
     """The base PID's gains and κ of a residual policy, the space its correction acts
-    in and, for the wrench space, the allocation that flies the wrench."""
+    in and, for the wrench and twist spaces, the allocation that flies the wrench."""
 
     gains: PIDGains
     scale: float
@@ -77,7 +87,8 @@ class ResidualSpec:
         check_allocation(self.allocation)
         if self.space == "pwm" and self.allocation != "least-squares":
             raise ConfigError(f"residual allocation '{self.allocation}' needs space "
-                              f"'wrench': a PWM residual corrects the thrusters' commands "
+                              f"'wrench' or 'twist': a PWM residual corrects the "
+                              f"thrusters' commands "
                               f"after the allocation")
 
     @property
@@ -87,7 +98,8 @@ class ResidualSpec:
 
     @property
     def base_dim(self) -> int:
-        """Entries the base adds to the policy's observation: a_PID, or τ_PID / τ_max."""
+        """Entries the base adds to the policy's observation: a_PID, τ_PID / τ_max or
+        ν_d,PID / ν_max."""
         return self.action_dim
 
     def to_dict(self) -> dict:
@@ -129,7 +141,7 @@ def residual_label(action: np.ndarray, base_action: np.ndarray, scale: float) ->
 
 class ResidualBase:
     """The base PID of N residual controllers: what the policy observes of it each
-    control step (a_PID, or τ_PID / τ_max in the wrench space), and the thrusters'
+    control step (a_PID, τ_PID / τ_max or ν_d,PID / ν_max by space), and the thrusters'
     action for a correction on top of it (:meth:`applied`), with rows that start a new
     episode reset on their own (the training environment resets finished episodes
     while the others fly on)."""
@@ -138,45 +150,68 @@ class ResidualBase:
         self.vehicle = vehicle
         self.spec = spec
         self.pid = CascadedPID(vehicle, spec.gains, allocation=spec.allocation)
-        self.pid.reset(n)
         self.wrench_limit = spec.gains.inner.output_limit  # τ_max
+        self.twist_limit = spec.gains.outer.output_limit  # ν_max, its scale applied
+        self.reset(n)
 
     def reset(self, n: int) -> None:
         self.pid.reset(n)
+        # the twist space's inner loop runs in applied(), on the ν the step was observed at
+        self.nu = np.zeros((n, DOF))
 
     def _entries(self, pid: CascadedPID, position, quaternion, nu, goal_position,
                  goal_quaternion) -> np.ndarray:
         if self.spec.space == "pwm":
             return task.pwm_to_action(pid.step(position, quaternion, nu, goal_position,
                                                goal_quaternion))
-        tau = pid.wrench(position, quaternion, nu, goal_position, goal_quaternion)
-        return tau / self.wrench_limit
+        if self.spec.space == "wrench":
+            tau = pid.wrench(position, quaternion, nu, goal_position, goal_quaternion)
+            return tau / self.wrench_limit
+        nu_d = pid.twist_command(position, quaternion, nu, goal_position, goal_quaternion)
+        return nu_d / self.twist_limit
 
     def action(self, position, quaternion, nu, goal_position, goal_quaternion) -> np.ndarray:
-        """The base's entries (N, ``spec.base_dim``) for this step: a_PID, or
-        τ_PID / τ_max; advances the PID's integrators of every row."""
+        """The base's entries (N, ``spec.base_dim``) for this step: a_PID, τ_PID / τ_max,
+        or ν_d,PID / ν_max; advances the PID's integrators of every row (in the twist
+        space the outer loop's only: the inner loop runs in :meth:`applied`)."""
+        self.nu = np.array(nu, dtype=float).reshape(-1, DOF)
         return self._entries(self.pid, position, quaternion, nu, goal_position,
                              goal_quaternion)
 
     def applied(self, base: np.ndarray, residual: np.ndarray) -> np.ndarray:
         """The action a (N, 8) the thrusters fly for the correction a_π ``residual`` on
-        top of the base's entries ``base`` (module docstring, either space)."""
+        top of the base's entries ``base`` (module docstring, each space)."""
+        residual = np.clip(residual, -1.0, 1.0)
         if self.spec.space == "pwm":
             return applied_action(base, residual, self.spec.scale)
-        share = np.clip(np.asarray(base) + self.spec.scale * np.clip(residual, -1.0, 1.0),
-                        -1.0, 1.0)
-        return task.pwm_to_action(self.pid.allocator.pwm(share * self.wrench_limit))
+        if self.spec.space == "wrench":
+            share = np.clip(np.asarray(base) + self.spec.scale * residual, -1.0, 1.0)
+            return task.pwm_to_action(self.pid.allocator.pwm(share * self.wrench_limit))
+        nu_d = (np.asarray(base) + self.spec.scale * residual) * self.twist_limit
+        tau = self.pid.wrench_for_twist(self.nu, nu_d)
+        return task.pwm_to_action(self.pid.allocator.pwm(tau))
+
+    def demonstrated(self, pid: CascadedPID | None) -> np.ndarray | None:
+        """What a PID demonstrator's last step gives :meth:`label` in this space: its
+        body wrench (``wrench``), its commanded twist (``twist``); None for ``pwm``, or
+        without a PID."""
+        if pid is None or self.spec.space == "pwm":
+            return None
+        return pid.last_tau if self.spec.space == "wrench" else pid.last_nu_d
 
     def label(self, action: np.ndarray, base: np.ndarray,
-              wrench: np.ndarray | None = None) -> np.ndarray:
+              command: np.ndarray | None = None) -> np.ndarray:
         """A demonstrator's command as the a_π that comes closest to flying it on top of
-        ``base``: from its thrusters' ``action`` (PWM space), or from the body ``wrench``
-        it allocated (wrench space, which needs it)."""
+        ``base``: from its thrusters' ``action`` (PWM space), or from the body wrench it
+        allocated (wrench space) or the twist its outer loop commanded (twist space),
+        ``command``, which those spaces need (:meth:`demonstrated`)."""
         if self.spec.space == "pwm":
             return residual_label(action, base, self.spec.scale)
-        if wrench is None:
-            raise ValueError("a wrench residual's label needs the demonstrator's wrench")
-        return residual_label(np.asarray(wrench) / self.wrench_limit, base, self.spec.scale)
+        if command is None:
+            raise ValueError(f"a {self.spec.space} residual's label needs the "
+                             f"demonstrator's {self.spec.space}")
+        limit = self.wrench_limit if self.spec.space == "wrench" else self.twist_limit
+        return residual_label(np.asarray(command) / limit, base, self.spec.scale)
 
     def restart_rows(self, idx: np.ndarray, position, quaternion, nu, goal_position,
                      goal_quaternion) -> np.ndarray:
@@ -188,8 +223,14 @@ class ResidualBase:
         a = self._entries(fresh, position, quaternion, nu, goal_position, goal_quaternion)
         pid = self.pid
         n = pid.int_outer.shape[0]
-        if pid.prev_nu is None:  # no step yet: every row's derivative starts from its ν
-            pid.prev_nu = np.zeros((n, 6))
-        for name in ("int_outer", "int_inner", "prev_nu", "last_tau"):
+        if pid.prev_nu is None:  # no step yet
+            pid.prev_nu = np.zeros((n, DOF))
+        if self.nu.shape[0] != n:
+            self.nu = np.zeros((n, DOF))
+        for name in ("int_outer", "int_inner", "last_tau"):
             getattr(pid, name)[idx] = getattr(fresh, name)
+        # A fresh PID's first ν̇ is 0: the same as a ν history equal to this ν (which is
+        # where a fresh PID's own history stands after its first step).
+        pid.prev_nu[idx] = nu
+        self.nu[idx] = nu
         return a

@@ -204,9 +204,11 @@ def collect(env_config: EnvConfig, n_envs: int, episodes_per_env: int, seed: int
             obs[t] = batch.observe()
             pwm = controller.act(s.position, s.quaternion, s.nu, batch.goal,
                                  task.GOAL_QUATERNION)
-            # a wrench residual labels from the wrench the demonstrator allocated
-            wrench = getattr(getattr(controller, "pid", None), "last_tau", None)
-            expert_action[t] = batch.expert_label(task.pwm_to_action(pwm), wrench)
+            # a wrench (twist) residual labels from the wrench the demonstrator allocated
+            # (the twist it commanded)
+            command = None if batch.base is None else batch.base.demonstrated(
+                getattr(controller, "pid", None))
+            expert_action[t] = batch.expert_label(task.pwm_to_action(pwm), command)
             action[t] = expert_action[t] if learner is None else learner(obs[t])
             reward[t], truncated[t] = batch.step(action[t])
             next_obs[t] = batch.observe()

@@ -86,7 +86,9 @@ class EnvConfig:
     #: (repository-relative), its ν_max × s (default 1). Space ``pwm`` (the default):
     #: a = clip(a_PID + κ a_π, −1, 1), observing a_PID; ``wrench``: the PID's wrench
     #: + κ a_π ⊙ τ_max, flown by allocation A (default least-squares), observing
-    #: τ_PID / τ_max; either after the ``observation``'s entries
+    #: τ_PID / τ_max; ``twist``: the PID's commanded twist + κ a_π ⊙ ν_max, flown by
+    #: its inner loop and allocation A, observing ν_d,PID / ν_max; each after the
+    #: ``observation``'s entries
     #: (controller_node.residual). ``None``: the policy alone.
     residual: dict | None = None
 
@@ -94,13 +96,13 @@ class EnvConfig:
     def policy_obs_dim(self) -> int:
         """Entries of the policy's observation (the runtime's, task.OBSERVATIONS, + the
         base PID's action for a residual policy)."""
-        base = 0 if self.residual is None else self.action_dim  # a_PID, or τ_PID / τ_max
+        base = 0 if self.residual is None else self.action_dim  # a_PID, τ_PID/τ_max, ν_d/ν_max
         return task.OBSERVATIONS[self.observation] + base
 
     @property
     def action_dim(self) -> int:
         """Entries of the policy's output: one per thruster, or one per DOF for a wrench
-        residual."""
+        or twist residual."""
         return policy_action_dim("pwm" if self.residual is None
                                  else self.residual.get("space", "pwm"))
 
@@ -341,13 +343,14 @@ class AUVBatch:
         low, high = self.config.actuation_delay_s
         return self.rng.uniform(low, high, self.n) if high > 0 else None
 
-    def expert_label(self, action: np.ndarray, wrench: np.ndarray | None = None) -> np.ndarray:
+    def expert_label(self, action: np.ndarray, command: np.ndarray | None = None) -> np.ndarray:
         """A demonstrator's command ``action`` (N, 8) as the policy's output: itself, or
         for a residual policy the residual that flies it on top of this step's base PID
-        (a wrench residual's from the demonstrator's body ``wrench`` (N, 6))."""
+        (a wrench or twist residual's from the demonstrator's body wrench or commanded
+        twist ``command`` (N, 6), ``ResidualBase.demonstrated``)."""
         if self.base is None:
             return action
-        return self.base.label(action, self.base_action, wrench)
+        return self.base.label(action, self.base_action, command)
 
     def step(self, action: np.ndarray):
         action = np.clip(np.asarray(action, dtype=float).reshape(self.n, self.action_dim),

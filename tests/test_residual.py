@@ -21,6 +21,7 @@ GAINS = "learning/config/pid_demo_hp_robust.yaml"
 
 
 WRENCH = {"space": "wrench", "allocation": "min-power"}
+TWIST = {"space": "twist", "allocation": "min-power"}
 
 
 def residual_env(n: int, scale: float = 0.5, twist: float = 1.0, seed: int = 3,
@@ -128,7 +129,63 @@ def test_a_wrench_residual_flies_the_clipped_wrench_by_its_allocation():
         batch.expert_label(np.zeros((3, 8)))
 
 
-@pytest.mark.parametrize("space", [{}, WRENCH], ids=["pwm", "wrench"])
+def test_a_zero_twist_residual_flies_the_min_power_pid_through_resets_and_labels_zero():
+    """Space twist: at a_π = 0 the thrusters fly the base PID (ν_max × 0.7, min-power), also
+    in rows that restart while the others fly on; the policy observes
+    ν_d,PID / ν_max, and that PID's own flights label a_π = 0 exactly."""
+    batch = residual_env(4, twist=0.7, **TWIST)
+    batch.reset_indices(np.arange(4))
+    assert batch.config.action_dim == 6 and batch.base_action.shape == (4, 6)
+    gains = load_gains(GAINS).with_twist_limit(0.7)
+    pid = PIDController(batch.vehicle, GAINS, "min-power")
+    pid.pid.gains = gains
+    pid.reset(4)
+    for k in range(120):
+        if k == 60:  # envs 1 and 3 start a new episode, the others fly on
+            batch.reset_indices(np.array([1, 3]))
+            for name in ("int_outer", "int_inner"):
+                getattr(pid.pid, name)[[1, 3]] = 0.0
+            pid.pid.prev_nu[[1, 3]] = batch.state.nu[[1, 3]]  # a fresh PID's ν̇ is 0
+        s = batch.state
+        expected = pid.act(s.position, s.quaternion, s.nu, batch.goal, task.GOAL_QUATERNION)
+        np.testing.assert_allclose(batch.observe()[:, -6:],
+                                   pid.pid.last_nu_d / gains.outer.output_limit, atol=1e-6)
+        label = batch.expert_label(task.pwm_to_action(expected), pid.pid.last_nu_d)
+        np.testing.assert_array_equal(label, np.zeros((4, 6)))
+        batch.step(label)
+        np.testing.assert_allclose(task.action_to_pwm(batch.prev_action), expected, atol=1e-9)
+    with pytest.raises(ValueError, match="needs the demonstrator's twist"):
+        batch.expert_label(np.zeros((4, 8)))
+
+
+def test_a_twist_residual_flies_the_corrected_twist_through_the_pids_inner_loop():
+    """ν_d = ν_d,PID + κ a_π ⊙ ν_max, tracked by the PID's own inner loop (its integrator
+    running on the corrected command) and allocated by min-power, step after step."""
+    from controller_node.pid import CascadedPID
+
+    batch = residual_env(3, scale=0.5, twist=0.7, **TWIST)
+    batch.reset_indices(np.arange(3))
+    gains = load_gains(GAINS).with_twist_limit(0.7)
+    pid = CascadedPID(batch.vehicle, gains, allocation="min-power")
+    pid.reset(3)
+    residual = np.array([[1.0] * 6, [-1.0] * 6, [0.3, -0.2, 0.1, 0.0, 0.05, -0.1]])
+    for _ in range(30):
+        s = batch.state
+        nu_d = pid.twist_command(s.position, s.quaternion, s.nu, batch.goal,
+                                 task.GOAL_QUATERNION)
+        np.testing.assert_allclose(batch.base_action, nu_d / gains.outer.output_limit,
+                                   atol=1e-12)
+        commanded = nu_d + 0.5 * residual * gains.outer.output_limit
+        expected = pid.allocator.pwm(pid.wrench_for_twist(s.nu, commanded))
+        batch.step(residual)
+        np.testing.assert_allclose(task.action_to_pwm(batch.prev_action), expected, atol=1e-9)
+    assert np.any(np.abs(pid.int_inner) > 0)
+    target = batch.base_action + 0.1
+    np.testing.assert_allclose(batch.base_action + 0.5 * batch.expert_label(
+        np.zeros((3, 8)), target * gains.outer.output_limit), target, atol=1e-12)
+
+
+@pytest.mark.parametrize("space", [{}, WRENCH, TWIST], ids=["pwm", "wrench", "twist"])
 def test_the_runtime_controller_flies_a_residual_policy_as_the_env_does(space):
     """PolicyController rebuilds the base PID from the policy's record and takes the env's
     observations step for step; the PWM is the env's applied action."""
@@ -179,6 +236,8 @@ def test_a_residual_policy_file_carries_its_base_pid_and_refuses_a_broken_record
     wrench = {**spec.to_dict(), **WRENCH}
     with pytest.raises(ConfigError, match="a wrench residual 6"):
         MLPPolicy([(np.zeros((8, 26)), np.zeros(8))], {"residual": wrench})
+    with pytest.raises(ConfigError, match="a twist residual 6"):
+        MLPPolicy([(np.zeros((8, 26)), np.zeros(8))], {"residual": {**wrench, **TWIST}})
     for key, value in (("space", "torque"), ("allocation", "cheapest")):
         bad = {**wrench, key: value}
         with pytest.raises(ConfigError, match=rf"bad\.safetensors.*residual\.{key}"):
@@ -188,7 +247,7 @@ def test_a_residual_policy_file_carries_its_base_pid_and_refuses_a_broken_record
                              "bad.safetensors"))
 
 
-@pytest.mark.parametrize("space", [{}, WRENCH], ids=["pwm", "wrench"])
+@pytest.mark.parametrize("space", [{}, WRENCH, TWIST], ids=["pwm", "wrench", "twist"])
 def test_a_residual_training_run_exports_a_policy_the_runtime_flies(tmp_path, space):
     """A seconds-long residual run seeded with its PID's flights: its export and its
     snapshots record the base PID, and the runtime flies the trained actor's a_π on top

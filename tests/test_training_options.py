@@ -40,6 +40,8 @@ from power_monitor.model import PowerModel
      "env.residual"),
     ("env.residual={gains: learning/config/pid_demo_hp.yaml, scale: 0.5, space: wrench, "
      "allocation: cheapest}", "env.residual"),
+    ("env.residual={gains: learning/config/pid_demo_hp.yaml, scale: 0.5, space: twist, "
+     "allocation: cheapest}", "env.residual"),
     ("env.residual={gains: learning/config/pid_demo_hp.yaml, scale: 0.5, "
      "allocation: min-power}", "env.residual"),
 ])
