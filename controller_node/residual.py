@@ -29,14 +29,14 @@ so |ν_d| ≤ (1 + κ) ν_max; the policy observes ν_d,PID / ν_max. It shapes 
 vehicle goes where (the family's outer loop cruises at ν_max whatever the distance)
 while the inner loop keeps tracking, integrators and anti-windup included.
 
-Either way the policy observes the task's observation
+In each space the policy observes the task's observation
 (:func:`controller_node.task.observation`) followed by its base's entries, the task's
 previous action is the a that was flown, and at a_π = 0 the controller is the PID
 itself, gains, integrators and anti-windup included, so learning starts from the
 PID's accuracy and robustness instead of from a clone of it.
 
 A residual policy records its base PID (the gains, ν_max scale applied), κ and, for
-the wrench space, the space and allocation in its metadata
+the wrench and twist spaces, the space and allocation in its metadata
 (:meth:`ResidualSpec.to_dict`), so that the vehicle runtime rebuilds the same
 controller from the policy file alone.
 """
