@@ -181,9 +181,9 @@ class ResidualBase:
     def applied(self, base: np.ndarray, residual: np.ndarray) -> np.ndarray:
         """The action a (N, 8) the thrusters fly for the correction a_π ``residual`` on
         top of the base's entries ``base`` (module docstring, each space)."""
-        residual = np.clip(residual, -1.0, 1.0)
         if self.spec.space == "pwm":
             return applied_action(base, residual, self.spec.scale)
+        residual = np.clip(residual, -1.0, 1.0)
         if self.spec.space == "wrench":
             share = np.clip(np.asarray(base) + self.spec.scale * residual, -1.0, 1.0)
             return task.pwm_to_action(self.pid.allocator.pwm(share * self.wrench_limit))
@@ -225,8 +225,6 @@ class ResidualBase:
         n = pid.int_outer.shape[0]
         if pid.prev_nu is None:  # no step yet
             pid.prev_nu = np.zeros((n, DOF))
-        if self.nu.shape[0] != n:
-            self.nu = np.zeros((n, DOF))
         for name in ("int_outer", "int_inner", "last_tau"):
             getattr(pid, name)[idx] = getattr(fresh, name)
         # A fresh PID's first ν̇ is 0: the same as a ν history equal to this ν (which is
