@@ -35,6 +35,11 @@ previous action is the a that was flown, and at a_π = 0 the controller is the P
 itself, gains, integrators and anti-windup included, so learning starts from the
 PID's accuracy and robustness instead of from a clone of it.
 
+In the wrench and twist spaces ``dofs`` may name the degrees of freedom the correction
+acts on (Fossen's surge, sway, heave, roll, pitch, yaw; default all six): the others'
+outputs are ignored, a_π ⊙ m with m the 0/1 mask, so that those DOFs fly the PID's own
+command whatever the policy outputs (the policy keeps 6 outputs, one per DOF).
+
 A residual policy records its base PID (the gains, ν_max scale applied), κ and, for
 the wrench and twist spaces, the space and allocation in its metadata
 (:meth:`ResidualSpec.to_dict`), so that the vehicle runtime rebuilds the same
@@ -57,6 +62,7 @@ from controller_node.pid import CascadedPID, PIDGains, gains_from_dict
 MAX_SCALE = 2.0  # κ: beyond 2 the residual alone spans the whole command range twice
 SPACES = ("pwm", "wrench", "twist")
 DOF = 6
+DOF_NAMES = ("surge", "sway", "heave", "roll", "pitch", "yaw")  # Fossen 2021, Table 2.1
 
 
 def policy_action_dim(space: str) -> int:
@@ -81,10 +87,12 @@ class ResidualSpec:
     scale: float
     space: str = "pwm"
     allocation: str = "least-squares"
+    dofs: tuple[str, ...] = DOF_NAMES
 
     def __post_init__(self):
         check_space(self.space)
         check_allocation(self.allocation)
+        object.__setattr__(self, "dofs", check_dofs(self.dofs, self.space))
         if self.space == "pwm" and self.allocation != "least-squares":
             raise ConfigError(f"residual allocation '{self.allocation}' needs space "
                               f"'wrench' or 'twist': a PWM residual corrects the "
@@ -102,10 +110,19 @@ class ResidualSpec:
         ν_d,PID / ν_max."""
         return self.action_dim
 
+    @property
+    def dof_mask(self) -> np.ndarray:
+        """m (6,): 1 for each DOF in ``dofs``, 0 for the others (all ones for ``pwm``)."""
+        if self.space == "pwm":
+            return np.ones(self.action_dim)
+        return np.array([1.0 if n in self.dofs else 0.0 for n in DOF_NAMES])
+
     def to_dict(self) -> dict:
         out = {"gains": self.gains.to_dict(), "scale": float(self.scale)}
         if self.space != "pwm":  # a PWM residual's record stays as it always was
             out.update(space=self.space, allocation=self.allocation)
+        if self.dofs != DOF_NAMES:
+            out["dofs"] = list(self.dofs)
         return out
 
     @classmethod
@@ -113,7 +130,7 @@ class ResidualSpec:
         """A policy's record (``metadata['residual']``), checked: a ConfigError names
         ``source`` and the key."""
         c = Checker(source)
-        c.keys(raw, "residual", {"gains", "scale"}, {"space", "allocation"})
+        c.keys(raw, "residual", {"gains", "scale"}, {"space", "allocation", "dofs"})
         scale = c.number(raw["scale"], "residual.scale", positive=True)
         if scale > MAX_SCALE:
             c.fail("residual.scale", f"must be at most {MAX_SCALE}, got {scale!r}")
@@ -124,8 +141,27 @@ class ResidualSpec:
         if allocation not in ALLOCATIONS or (space == "pwm" and allocation != "least-squares"):
             c.fail("residual.allocation", f"must be one of {list(ALLOCATIONS)} (and "
                    f"least-squares for space pwm), got {allocation!r}")
+        try:
+            dofs = check_dofs(raw.get("dofs", DOF_NAMES), space)
+        except ConfigError as err:
+            c.fail("residual.dofs", str(err))
         return cls(gains_from_dict(raw["gains"], f"{source} (residual.gains)"), scale,
-                   space, allocation)
+                   space, allocation, dofs)
+
+
+def check_dofs(dofs, space: str) -> tuple[str, ...]:
+    """``dofs`` as a tuple in :data:`DOF_NAMES` order if it names one or more of them,
+    each once, and ``space`` is wrench or twist where it is not all six; else a
+    ConfigError that says what to write."""
+    if isinstance(dofs, str) or not isinstance(dofs, (list, tuple)) or not dofs \
+            or len(set(dofs)) != len(dofs) or not set(dofs) <= set(DOF_NAMES):
+        raise ConfigError(f"residual dofs {dofs!r}: name one or more of {list(DOF_NAMES)}, "
+                          f"each once")
+    ordered = tuple(n for n in DOF_NAMES if n in dofs)
+    if ordered != DOF_NAMES and space == "pwm":
+        raise ConfigError(f"residual dofs {list(dofs)}: a PWM residual corrects every "
+                          f"thruster; dofs needs space 'wrench' or 'twist'")
+    return ordered
 
 
 def applied_action(base_action: np.ndarray, residual: np.ndarray, scale: float) -> np.ndarray:
@@ -183,7 +219,7 @@ class ResidualBase:
         top of the base's entries ``base`` (module docstring, each space)."""
         if self.spec.space == "pwm":
             return applied_action(base, residual, self.spec.scale)
-        residual = np.clip(residual, -1.0, 1.0)
+        residual = np.clip(residual, -1.0, 1.0) * self.spec.dof_mask
         if self.spec.space == "wrench":
             share = np.clip(np.asarray(base) + self.spec.scale * residual, -1.0, 1.0)
             return task.pwm_to_action(self.pid.allocator.pwm(share * self.wrench_limit))
@@ -211,7 +247,8 @@ class ResidualBase:
             raise ValueError(f"a {self.spec.space} residual's label needs the "
                              f"demonstrator's {self.spec.space}")
         limit = self.wrench_limit if self.spec.space == "wrench" else self.twist_limit
-        return residual_label(np.asarray(command) / limit, base, self.spec.scale)
+        return residual_label(np.asarray(command) / limit, base, self.spec.scale) \
+            * self.spec.dof_mask
 
     def restart_rows(self, idx: np.ndarray, position, quaternion, nu, goal_position,
                      goal_quaternion) -> np.ndarray:

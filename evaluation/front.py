@@ -19,6 +19,11 @@ twin is listed.
 instead and writes ``front_min_power.md`` / ``.png``: the front to judge a controller
 that flies that allocation too (a wrench residual on it, :mod:`controller_node.residual`),
 so that the watts the allocator saves are not credited to what it learned.
+
+``--pids GAINS.yaml:SCALE,...`` places PIDs from outside the family on the front: each
+gains file at its ν_max scale, flown with the family's allocation, judged against the
+family like a policy; and every policy is judged against them too, so that a policy on
+such a PID's flight is not credited with what its base does alone.
 """
 
 from __future__ import annotations
@@ -109,6 +114,9 @@ def main(argv=None) -> int:
     p.add_argument("--family-allocation", default="least-squares", choices=ALLOCATIONS,
                    help="the allocation every PID of the family flies (default "
                         "least-squares; min-power writes front_min_power.md / .png)")
+    p.add_argument("--pids", default="",
+                   help="PIDs outside the family, GAINS.yaml:SCALE comma-separated, each "
+                        "flown with the family's allocation (default none)")
     p.add_argument("--jobs", type=int, default=1,
                    help="worker processes flying the rows side by side (default 1)")
     p.add_argument("--out", default=str(RUNS_DIR / "eval"), help="output folder")
@@ -145,10 +153,13 @@ def main(argv=None) -> int:
             name = f"PID tuned ×{s:g}, min-power"
             jobs.append(("allocated", name, ("pid", TUNED_GAINS, s, "min-power")))
             jobs.append(("twins", name, ("pid", TUNED_GAINS, s, "least-squares")))
+        for path, s in parse_pids(args.pids):
+            jobs.append(("outside", f"PID {path.stem} ×{s:g}{suffix}",
+                         ("pid", path, s, args.family_allocation)))
         for spec in (n for n in args.policies.split(",") if n):
             load_controller(spec, _vehicle_and_power()[0])  # a bad one fails before any flight
             jobs.append(("policies", policy_label(spec), ("policy", spec)))
-        rows = {group: {} for group in ("family", "allocated", "twins", "policies")}
+        rows = {group: {} for group in ("family", "allocated", "twins", "outside", "policies")}
         with (ProcessPoolExecutor(args.jobs) if args.jobs > 1
               else contextlib.nullcontext()) as pool:
             flown = (pool.map if pool else map)(fly, [job for _, _, job in jobs])
@@ -156,19 +167,39 @@ def main(argv=None) -> int:
                 rows[group][name] = row
                 print(f"front: {name}{' (least squares)' if group == 'twins' else ''}: "
                       f"{row['power']:.1f} W", flush=True)
-        family, allocated, twins, policies = rows.values()
+        family, allocated, twins, outside, policies = rows.values()
         out = Path(args.out)
         out.mkdir(parents=True, exist_ok=True)
         stem = "front" if least_squares else "front_min_power"
         text = report(family, policies, allocated, twins, args.family_allocation,
-                      command_line(sys.argv[1:] if argv is None else list(argv)))
+                      command_line(sys.argv[1:] if argv is None else list(argv)), outside)
         (out / f"{stem}.md").write_text(text)
-        figure(family, {**allocated, **policies}, out / f"{stem}.png", args.family_allocation)
+        figure(family, {**allocated, **outside, **policies}, out / f"{stem}.png",
+               args.family_allocation)
         print(text)
         print(f"front: wrote {out / f'{stem}.md'} and {out / f'{stem}.png'}")
         return 0
 
     return run_main("evaluation.front", body)
+
+
+def parse_pids(text: str) -> list[tuple[Path, float]]:
+    """``--pids``: (gains file, ν_max scale) pairs from ``GAINS.yaml:SCALE,...``, each file
+    checked now (a ConfigError names it) so that a bad one fails before any flight."""
+    pids = []
+    for item in (t.strip() for t in text.split(",") if t.strip()):
+        path, _, scale = item.rpartition(":")
+        try:
+            s = float(scale)
+        except ValueError:
+            s = float("nan")
+        if not path or not 0 < s <= 3:
+            raise ConfigError(f"--pids '{item}': use GAINS.yaml:SCALE with SCALE in (0, 3], "
+                              f"e.g. learning/config/pid_stiff_soft_approach.yaml:0.75")
+        resolved = Path(path) if Path(path).is_absolute() else REPO_ROOT / path
+        load_gains(resolved)
+        pids.append((resolved, s))
+    return pids
 
 
 def twin_name(allocated_name: str) -> str:
@@ -192,8 +223,8 @@ def command_line(argv: list[str]) -> str:
 
 def report(family: dict, policies: dict, allocated: dict | None = None,
            twins: dict | None = None, family_allocation: str = "least-squares",
-           command: str | None = None) -> str:
-    allocated, twins = allocated or {}, twins or {}
+           command: str | None = None, outside: dict | None = None) -> str:
+    allocated, twins, outside = allocated or {}, twins or {}, outside or {}
     title = "" if family_allocation == "least-squares" else \
         f", every PID with the {family_allocation} allocation"
     if command is None:
@@ -203,12 +234,12 @@ def report(family: dict, policies: dict, allocated: dict | None = None,
              f"Command: `{command}`. ‖e_p‖ is the RMSE of the position error's norm.", "",
              "| controller | power (W) | ‖e_p‖ RMSE (m) | x / y / z RMSE (m) | θ (rad) | t_s (s) "
              "| settled |", "|---|---|---|---|---|---|---|"]
-    for name, r in {**family, **allocated, **policies}.items():
+    for name, r in {**family, **allocated, **outside, **policies}.items():
         lines.append(f"| {name} | {r['power']:.1f} | {r['rmse']:.3f} | {r['rmse_x']:.3f} / "
                      f"{r['rmse_y']:.3f} / {r['rmse_z']:.3f} | {r['rmse_theta']:.3f} | "
                      f"{r['settling_time_s']:.2f} | {r['settled']}/729 |")
     lines += ["", "## Beyond the front?", ""]
-    for name, r in {**allocated, **policies}.items():
+    for name, r in {**allocated, **outside, **policies}.items():
         rivals = {n: f for n, f in family.items() if n != twin_name(name)}
         won = [n for n, f in rivals.items() if beyond(r, f)]
         cheaper = [n for n, f in rivals.items() if r["power"] <= f["power"]]
@@ -223,6 +254,10 @@ def report(family: dict, policies: dict, allocated: dict | None = None,
             lines.append(f"  Least squares at the same gains and scale: {t['power']:.1f} W, so "
                          f"min-power draws {100 * (1 - r['power'] / t['power']):.1f} % less; "
                          f"largest metric change {max(abs(r[k] - t[k]) for k in FIVE):.4f}.")
+        if outside and name in policies:
+            won = [n for n, f in outside.items() if beyond(r, f)]
+            lines.append(f"  Against the {len(outside)} PIDs outside the family: beyond "
+                         f"{', '.join(won) if won else 'none'}.")
     return "\n".join(lines) + "\n"
 
 

@@ -25,6 +25,7 @@ from controller_node import task
 from controller_node.allocation import ALLOCATIONS
 from controller_node.pid import load_gains
 from controller_node.residual import (
+    DOF_NAMES,
     MAX_SCALE,
     SPACES,
     ResidualBase,
@@ -88,7 +89,8 @@ class EnvConfig:
     #: + κ a_π ⊙ τ_max, flown by allocation A (default least-squares), observing
     #: τ_PID / τ_max; ``twist``: the PID's commanded twist + κ a_π ⊙ ν_max, flown by
     #: its inner loop and allocation A, observing ν_d,PID / ν_max; each after the
-    #: ``observation``'s entries
+    #: ``observation``'s entries. ``dofs: [surge, sway, ...]`` (wrench and twist
+    #: spaces): the DOFs the correction acts on, the others fly the PID's command
     #: (controller_node.residual). ``None``: the policy alone.
     residual: dict | None = None
 
@@ -115,7 +117,7 @@ class EnvConfig:
         gains = load_gains(REPO_ROOT / r["gains"]).with_twist_limit(
             r.get("twist_limit_scale", 1.0))
         return ResidualSpec(gains, float(r["scale"]), r.get("space", "pwm"),
-                            r.get("allocation", "least-squares"))
+                            r.get("allocation", "least-squares"), r.get("dofs", DOF_NAMES))
 
     @property
     def weights(self) -> task.RewardWeights:
@@ -170,11 +172,13 @@ class EnvConfig:
     def _validate_residual(self) -> None:
         r = self.residual
         expected = ("must be {gains: PATH, scale: κ[, twist_limit_scale: s, space: S, "
-                    "allocation: A]}: a PID gains file relative to the repository, "
-                    f"0 < κ <= {MAX_SCALE}, s > 0, S one of {list(SPACES)}, A one of "
-                    f"{list(ALLOCATIONS)} (least-squares for space pwm)")
+                    "allocation: A, dofs: [D, ...]]}: a PID gains file relative to the "
+                    f"repository, 0 < κ <= {MAX_SCALE}, s > 0, S one of {list(SPACES)}, A one "
+                    f"of {list(ALLOCATIONS)} (least-squares for space pwm), each D one of "
+                    f"{list(DOF_NAMES)} (space wrench or twist)")
         if not (isinstance(r, dict) and {"gains", "scale"} <= set(r)
-                and set(r) <= {"gains", "scale", "twist_limit_scale", "space", "allocation"}):
+                and set(r) <= {"gains", "scale", "twist_limit_scale", "space", "allocation",
+                               "dofs"}):
             raise ValueError(f"residual {expected}, got {r!r}")
         scale, twist = r["scale"], r.get("twist_limit_scale", 1.0)
         if not (_is_number(scale) and 0 < scale <= MAX_SCALE and _is_number(twist)
@@ -187,7 +191,7 @@ class EnvConfig:
             raise ValueError(f"residual.gains: {err}") from None
         try:  # the spec's own rules for the space and its allocation
             ResidualSpec(gains, float(scale), r.get("space", "pwm"),
-                         r.get("allocation", "least-squares"))
+                         r.get("allocation", "least-squares"), r.get("dofs", DOF_NAMES))
         except ConfigError:
             raise ValueError(f"residual {expected}, got {r!r}") from None
 

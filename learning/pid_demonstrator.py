@@ -1,7 +1,7 @@
 """Write the attitude-stiff PID that seeds TQC-HP, and compare it with the tuned PID.
 
     python learning/pid_demonstrator.py [--vehicle mola|bluerov2_heavy] [--out FILE]
-        [--inner-angular F] [--inner-heave F]
+        [--inner-angular F] [--inner-heave F] [--outer-linear F]
 
 TQC-HP is seeded by cloning a PID (``learning.demonstrations``), and the clone
 starts a little behind its demonstrator (docs/training.md). TQC-HP is to beat the tuned
@@ -12,7 +12,12 @@ attitude and heave loops of the cascade (``controller_node.pid``):
 
 - angular outer loop: kp × 1.5 and the commanded-rate limit ν_max × 1.5;
 - angular inner loop: kp and kd × ``--inner-angular`` (MOLA: 2);
-- heave (z) inner loop: kp and kd × ``--inner-heave`` (MOLA: 2).
+- heave (z) inner loop: kp and kd × ``--inner-heave`` (MOLA: 2);
+- translational outer loop: kp × ``--outer-linear`` (default 1). Below 1 the PID
+  brakes earlier and more gently from its cruise speed, so that it draws less power at
+  the same ν_max: ``pid_demo_soft.yaml`` (``--outer-linear 0.75``) at ν_max × 0.75 flies
+  the grid as the attitude-stiff PID does at × 0.7, on the same watts, with less error
+  in all five metrics (docs/training.md, "The outer loop's gain").
 
 On the BlueROV2 Heavy the MOLA factors make the inner loops chatter (635 W against the
 tuned PID's 85 W on its grid); its demonstrator keeps the angular inner loop and
@@ -46,10 +51,11 @@ OUTER_ANGULAR_KP = 1.5
 OUTER_ANGULAR_RATE_LIMIT = 1.5
 INNER_ANGULAR_KP_KD = 2.0
 INNER_HEAVE_KP_KD = 2.0
+TRANSLATIONAL = slice(0, 3)
 
 
 def stiff_gains(tuned: PIDGains, inner_angular: float = INNER_ANGULAR_KP_KD,
-                inner_heave: float = INNER_HEAVE_KP_KD) -> PIDGains:
+                inner_heave: float = INNER_HEAVE_KP_KD, outer_linear: float = 1.0) -> PIDGains:
     """The tuned gains with the multipliers of the module docstring."""
     def scaled(v: np.ndarray, factors: list) -> np.ndarray:
         v = v.copy()
@@ -58,7 +64,8 @@ def stiff_gains(tuned: PIDGains, inner_angular: float = INNER_ANGULAR_KP_KD,
         return v
 
     outer = dataclasses.replace(
-        tuned.outer, kp=scaled(tuned.outer.kp, [(ANGULAR, OUTER_ANGULAR_KP)]),
+        tuned.outer, kp=scaled(tuned.outer.kp, [(ANGULAR, OUTER_ANGULAR_KP),
+                                                (TRANSLATIONAL, outer_linear)]),
         output_limit=scaled(tuned.outer.output_limit, [(ANGULAR, OUTER_ANGULAR_RATE_LIMIT)]))
     inner_factors = [(ANGULAR, inner_angular), (HEAVE, inner_heave)]
     inner = dataclasses.replace(tuned.inner, kp=scaled(tuned.inner.kp, inner_factors),
@@ -75,13 +82,16 @@ def main(argv=None) -> int:
                    help="angular inner-loop kp, kd factor")
     p.add_argument("--inner-heave", type=float, default=INNER_HEAVE_KP_KD,
                    help="heave inner-loop kp, kd factor")
+    p.add_argument("--outer-linear", type=float, default=1.0,
+                   help="translational outer-loop kp factor (default 1)")
     args = p.parse_args(argv)
     return run_main("pid_demonstrator", lambda: write_and_compare(args))
 
 
 def write_and_compare(args) -> int:
     for flag, value in (("--inner-angular", args.inner_angular),
-                        ("--inner-heave", args.inner_heave)):
+                        ("--inner-heave", args.inner_heave),
+                        ("--outer-linear", args.outer_linear)):
         if not value > 0:
             raise ConfigError(f"{flag} must be > 0, got {value}")
     from controller_node.controllers import PIDController
@@ -93,12 +103,18 @@ def write_and_compare(args) -> int:
     tuned = tuned_gains_path(vehicle.name)
     suffix = "" if vehicle.name.lower() == "mola" else f"_{vehicle.name.lower()}"
     out = Path(args.out or CONFIG_DIR / f"pid_demo_hp{suffix}.yaml")
-    save_gains(stiff_gains(load_gains(tuned), args.inner_angular, args.inner_heave), out, tuning={
+    soft = args.outer_linear != 1.0
+    gains = stiff_gains(load_gains(tuned), args.inner_angular, args.inner_heave,
+                        args.outer_linear)
+    save_gains(gains, out, tuning={
         "derived_from": str(tuned.relative_to(REPO_ROOT)),
         "by": f"python learning/pid_demonstrator.py --vehicle {args.vehicle} --inner-angular "
-              f"{args.inner_angular:g} --inner-heave {args.inner_heave:g} (angular outer kp "
-              f"and output_limit x1.5, inner kp and kd as given)",
-        "use": "demonstrator of TQC-HP, not the baseline"})
+              f"{args.inner_angular:g} --inner-heave {args.inner_heave:g}"
+              + (f" --outer-linear {args.outer_linear:g}" if soft else "")
+              + " (angular outer kp and output_limit x1.5, inner kp and kd as given"
+              + (", translational outer kp as given)" if soft else ")"),
+        "use": "base of residual policies, not the baseline" if soft
+               else "demonstrator of TQC-HP, not the baseline"})
     power = PowerModel(vehicle.supply_voltage)
     print("| PID | settled | RMSE x | RMSE y | RMSE z | RMSE θ | t_s (s) | power (W) |")
     print("|---|---|---|---|---|---|---|---|")

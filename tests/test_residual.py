@@ -185,6 +185,44 @@ def test_a_twist_residual_flies_the_corrected_twist_through_the_pids_inner_loop(
         np.zeros((3, 8)), target * gains.outer.output_limit), target, atol=1e-12)
 
 
+@pytest.mark.parametrize("space", [WRENCH, TWIST], ids=["wrench", "twist"])
+def test_a_residual_on_some_dofs_ignores_the_others_outputs(space):
+    """dofs [surge, sway]: the policy's heave..yaw outputs change nothing (those DOFs fly
+    the PID's command), its surge output does; a demonstrator's label is 0 outside them."""
+    def fly(residual):
+        batch = residual_env(2, scale=0.5, twist=0.7, dofs=["sway", "surge"], **space)
+        batch.reset_indices(np.arange(2))
+        pwm = []
+        for _ in range(20):
+            batch.step(np.tile(residual, (2, 1)))
+            pwm.append(task.action_to_pwm(batch.prev_action))
+        return batch, np.array(pwm)
+
+    batch, masked = fly([0.4, -0.3, 1.0, -1.0, 0.7, 0.5])
+    assert batch.config.residual_spec().dofs == ("surge", "sway")
+    np.testing.assert_array_equal(masked, fly([0.4, -0.3, 0.0, 0.0, 0.0, 0.0])[1])
+    assert np.abs(masked - fly([0.0, -0.3, 0.0, 0.0, 0.0, 0.0])[1]).max() > 1.0
+    label = batch.expert_label(np.zeros((2, 8)), batch.base_action * 0.0 + 0.9)
+    np.testing.assert_array_equal(label[:, 2:], 0.0)
+    assert np.all(label[:, :2] != 0.0)
+
+
+def test_a_residuals_dofs_travel_in_its_record_and_bad_ones_say_what_to_write():
+    spec = EnvConfig(residual={"gains": GAINS, "scale": 0.5, "dofs": ["yaw", "surge"],
+                               **TWIST}).residual_spec()
+    record = spec.to_dict()
+    assert record["dofs"] == ["surge", "yaw"]
+    assert ResidualSpec.from_dict(record, "p.safetensors").to_dict() == record
+    np.testing.assert_array_equal(spec.dof_mask, [1, 0, 0, 0, 0, 1])
+    assert "dofs" not in EnvConfig(residual={"gains": GAINS, "scale": 0.5, **TWIST}) \
+        .residual_spec().to_dict()  # all six: the record is as it always was
+    for bad in (["surge", "surge"], [], "surge", ["forward"]):
+        with pytest.raises(ConfigError, match=r"p\.safetensors.*residual\.dofs"):
+            ResidualSpec.from_dict({**record, "dofs": bad}, "p.safetensors")
+    with pytest.raises(ConfigError, match="needs space 'wrench' or 'twist'"):
+        ResidualSpec(spec.gains, 0.5, "pwm", dofs=("surge",))
+
+
 @pytest.mark.parametrize("space", [{}, WRENCH, TWIST], ids=["pwm", "wrench", "twist"])
 def test_the_runtime_controller_flies_a_residual_policy_as_the_env_does(space):
     """PolicyController rebuilds the base PID from the policy's record and takes the env's

@@ -44,6 +44,10 @@ from power_monitor.model import PowerModel
      "allocation: cheapest}", "env.residual"),
     ("env.residual={gains: learning/config/pid_demo_hp.yaml, scale: 0.5, "
      "allocation: min-power}", "env.residual"),
+    ("env.residual={gains: learning/config/pid_demo_hp.yaml, scale: 0.5, space: twist, "
+     "dofs: [surge, forward]}", "env.residual"),
+    ("env.residual={gains: learning/config/pid_demo_hp.yaml, scale: 0.5, dofs: [surge]}",
+     "env.residual"),
 ])
 def test_a_bad_training_option_exits_2_with_one_line(override, needle):
     r = run_cli("-m", "learning.train", "--config", "learning/config/train_tqc_hp.yaml",
