@@ -65,6 +65,7 @@ def test_non_physical_centre_of_gravity_is_rejected(tmp_path):
     (["-m", "auvstack.recorder", "--flush-interval", "0", "/tmp/x.lcmlog"], "--flush-interval"),
     (["-m", "evaluation.front", "--family-allocation", "cheapest"], "--family-allocation"),
     (["-m", "evaluation.front", "--jobs", "0"], "--jobs"),
+    (["-m", "evaluation.front", "--pids", "learning/config/pid_demo_soft.yaml:9"], "--pids"),
     (["-m", "evaluation.front", "--family-allocation", "min-power", "--min-power-scales", "0.7"],
      "--min-power-scales"),
 ])

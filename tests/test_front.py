@@ -46,3 +46,34 @@ def test_the_report_names_the_command_that_wrote_it_less_where_and_how_fast():
     assert command_line(argv) == ('make front ARGS="--family-allocation min-power '
                                   '--policies runs/a/base-seed1/policy.safetensors"')
     assert command_line(["--out", "runs/x"]) == "make front"
+
+
+def test_pids_outside_the_family_are_judged_against_it_and_policies_against_them():
+    family = {"PID tuned ×0.7, min-power": row(92.0, 0.5),
+              "PID tuned ×0.8, min-power": row(105.0, 0.45)}
+    outside = {"PID pid_demo_soft ×0.75, min-power": row(93.0, 0.44)}
+    policies = {"on-soft/base-seed1": row(94.0, 0.43), "slow": row(90.0, 0.6)}
+    text = report(family, policies, family_allocation="min-power", outside=outside)
+    assert "| PID pid_demo_soft ×0.75, min-power | 93.0 |" in text
+    assert ("- PID pid_demo_soft ×0.75, min-power is beyond 1 of the 2 PIDs: it draws no more "
+            "power and beats each in x, y, z, θ and t_s: PID tuned ×0.8, min-power.") in text
+    assert ("- on-soft/base-seed1 is beyond 1 of the 2 PIDs: it draws no more power and beats "
+            "each in x, y, z, θ and t_s: PID tuned ×0.8, min-power.\n"
+            "  Against the 1 PIDs outside the family: beyond none.") in text
+    assert "- slow is beyond none" in text
+
+
+def test_pids_outside_the_family_name_a_gains_file_and_a_scale():
+    import pytest
+
+    from auvstack.errors import ConfigError
+    from evaluation.front import parse_pids
+
+    [(path, scale)] = parse_pids("learning/config/pid_demo_soft.yaml:0.75")
+    assert path.name == "pid_demo_soft.yaml" and scale == 0.75
+    assert parse_pids("") == []
+    for bad in ("learning/config/pid_demo_soft.yaml", "learning/config/pid_demo_soft.yaml:4"):
+        with pytest.raises(ConfigError, match="GAINS.yaml:SCALE"):
+            parse_pids(bad)
+    with pytest.raises(ConfigError, match="none.yaml"):
+        parse_pids("learning/config/none.yaml:0.7")
