@@ -223,7 +223,8 @@ def test_a_residuals_dofs_travel_in_its_record_and_bad_ones_say_what_to_write():
         ResidualSpec(spec.gains, 0.5, "pwm", dofs=("surge",))
 
 
-@pytest.mark.parametrize("space", [{}, WRENCH, TWIST], ids=["pwm", "wrench", "twist"])
+@pytest.mark.parametrize("space", [{}, WRENCH, TWIST, {**TWIST, "dofs": ["surge", "heave"]}],
+                         ids=["pwm", "wrench", "twist", "twist-surge-heave"])
 def test_the_runtime_controller_flies_a_residual_policy_as_the_env_does(space):
     """PolicyController rebuilds the base PID from the policy's record and takes the env's
     observations step for step; the PWM is the env's applied action."""
