@@ -195,7 +195,7 @@ def parse_pids(text: str) -> list[tuple[Path, float]]:
             s = float("nan")
         if not path or not 0 < s <= 3:
             raise ConfigError(f"--pids '{item}': use GAINS.yaml:SCALE with SCALE in (0, 3], "
-                              f"e.g. learning/config/pid_stiff_soft_approach.yaml:0.75")
+                              f"e.g. learning/config/pid_demo_soft.yaml:0.75")
         resolved = Path(path) if Path(path).is_absolute() else REPO_ROOT / path
         load_gains(resolved)
         pids.append((resolved, s))

@@ -15,8 +15,8 @@ attitude and heave loops of the cascade (``controller_node.pid``):
 - heave (z) inner loop: kp and kd × ``--inner-heave`` (MOLA: 2);
 - translational outer loop: kp × ``--outer-linear`` (default 1). Below 1 the PID
   brakes earlier and more gently from its cruise speed, so that it draws less power at
-  the same ν_max: ``pid_demo_soft.yaml`` (``--outer-linear 0.75``) at ν_max × 0.75 flies
-  the grid as the attitude-stiff PID does at × 0.7, on the same watts, with less error
+  the same ν_max: ``pid_demo_soft.yaml`` (``--outer-linear 0.75``) at ν_max × 0.75 with
+  the min-power allocation draws what the attitude-stiff PID does at × 0.7 and is closer
   in all five metrics (docs/training.md, "The outer loop's gain").
 
 On the BlueROV2 Heavy the MOLA factors make the inner loops chatter (635 W against the
