@@ -202,6 +202,11 @@ def parse_pids(text: str) -> list[tuple[Path, float]]:
     return pids
 
 
+def pids(n: int) -> str:
+    """``n`` PIDs, in words: "1 PID", "3 PIDs"."""
+    return f"{n} PID" if n == 1 else f"{n} PIDs"
+
+
 def twin_name(allocated_name: str) -> str:
     """The family member flying the same gains and scale by least squares."""
     return allocated_name.split(", ")[0]
@@ -247,7 +252,7 @@ def report(family: dict, policies: dict, allocated: dict | None = None,
             lines.append(f"- {name} is beyond {len(won)} of the {len(rivals)} PIDs: it draws no "
                          f"more power and beats each in x, y, z, θ and t_s: {', '.join(won)}.")
         else:
-            lines.append(f"- {name} is beyond none: of the {len(cheaper)} PIDs that draw at "
+            lines.append(f"- {name} is beyond none: of the {pids(len(cheaper))} that draw at "
                          f"least its power, none is worse than it in all five metrics.")
         if name in twins:
             t = twins[name]
@@ -256,7 +261,7 @@ def report(family: dict, policies: dict, allocated: dict | None = None,
                          f"largest metric change {max(abs(r[k] - t[k]) for k in FIVE):.4f}.")
         if outside and name in policies:
             won = [n for n, f in outside.items() if beyond(r, f)]
-            lines.append(f"  Against the {len(outside)} PIDs outside the family: beyond "
+            lines.append(f"  Against the {pids(len(outside))} outside the family: beyond "
                          f"{', '.join(won) if won else 'none'}.")
     return "\n".join(lines) + "\n"
 

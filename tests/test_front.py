@@ -59,7 +59,7 @@ def test_pids_outside_the_family_are_judged_against_it_and_policies_against_them
             "power and beats each in x, y, z, θ and t_s: PID tuned ×0.8, min-power.") in text
     assert ("- on-soft/base-seed1 is beyond 1 of the 2 PIDs: it draws no more power and beats "
             "each in x, y, z, θ and t_s: PID tuned ×0.8, min-power.\n"
-            "  Against the 1 PIDs outside the family: beyond none.") in text
+            "  Against the 1 PID outside the family: beyond none.") in text
     assert "- slow is beyond none" in text
 
 
