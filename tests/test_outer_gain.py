@@ -1,12 +1,12 @@
 """The soft-approach PID: the attitude-stiff gains with a softer translational outer loop
-(learning/pid_demonstrator.py --outer-linear, evaluation/analysis/outer_gain.py)."""
+(learning/pid_demonstrator.py --outer-linear, learning/pid_outer_gain.py)."""
 
 import numpy as np
 import pytest
 
 from controller_node.pid import load_gains
-from evaluation.analysis import outer_gain
 from evaluation.front import STIFF_GAINS
+from learning import pid_outer_gain as outer_gain
 from learning.pid_demonstrator import main as write_gains
 
 SOFT_GAINS = "learning/config/pid_demo_soft.yaml"

@@ -1,6 +1,6 @@
 """The attitude-stiff PID with a softer translational outer loop, on the grid.
 
-    python evaluation/analysis/outer_gain.py [SCALE:KP ...]
+    python learning/pid_outer_gain.py [SCALE:KP ...]
 
 The PID family of the front (``make front``) varies one thing, the outer loop's speed
 limit ν_max × scale. Each member here also multiplies the translational outer-loop gain
@@ -32,9 +32,9 @@ def parse_member(text: str) -> tuple[float, float]:
     try:
         scale, kp = (float(v) for v in text.split(":"))
     except ValueError:
-        raise SystemExit(f"outer_gain: member '{text}': use SCALE:KP, e.g. 0.75:0.75") from None
+        raise SystemExit(f"pid_outer_gain: member '{text}': use SCALE:KP, e.g. 0.75:0.75") from None
     if not (0 < scale <= 3 and kp > 0):
-        raise SystemExit(f"outer_gain: member '{text}': SCALE must lie in (0, 3] and KP be > 0")
+        raise SystemExit(f"pid_outer_gain: member '{text}': SCALE must lie in (0, 3] and KP be > 0")
     return scale, kp
 
 
