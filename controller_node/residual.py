@@ -188,6 +188,7 @@ class ResidualBase:
         self.pid = CascadedPID(vehicle, spec.gains, allocation=spec.allocation)
         self.wrench_limit = spec.gains.inner.output_limit  # τ_max
         self.twist_limit = spec.gains.outer.output_limit  # ν_max, its scale applied
+        self.dof_mask = spec.dof_mask  # once: applied() runs every control step
         self.reset(n)
 
     def reset(self, n: int) -> None:
@@ -219,7 +220,7 @@ class ResidualBase:
         top of the base's entries ``base`` (module docstring, each space)."""
         if self.spec.space == "pwm":
             return applied_action(base, residual, self.spec.scale)
-        residual = np.clip(residual, -1.0, 1.0) * self.spec.dof_mask
+        residual = np.clip(residual, -1.0, 1.0) * self.dof_mask
         if self.spec.space == "wrench":
             share = np.clip(np.asarray(base) + self.spec.scale * residual, -1.0, 1.0)
             return task.pwm_to_action(self.pid.allocator.pwm(share * self.wrench_limit))
@@ -248,7 +249,7 @@ class ResidualBase:
                              f"demonstrator's {self.spec.space}")
         limit = self.wrench_limit if self.spec.space == "wrench" else self.twist_limit
         return residual_label(np.asarray(command) / limit, base, self.spec.scale) \
-            * self.spec.dof_mask
+            * self.dof_mask
 
     def restart_rows(self, idx: np.ndarray, position, quaternion, nu, goal_position,
                      goal_quaternion) -> np.ndarray:

@@ -45,6 +45,13 @@ DEFAULT_RANDOMIZATION = {"mass": 0.1, "buoyancy": 0.01, "damping": 0.2, "thrust"
                          "current": 0.0, "failed_thruster": 0.0}
 
 
+
+def _residual_spec(r: dict, gains) -> ResidualSpec:
+    """The ResidualSpec of an ``env.residual`` mapping on ``gains`` (its defaults filled
+    in); the spec checks the space, allocation and dofs itself."""
+    return ResidualSpec(gains, float(r["scale"]), r.get("space", "pwm"),
+                        r.get("allocation", "least-squares"), r.get("dofs", DOF_NAMES))
+
 @dataclass
 class EnvConfig:
     """Options of the training environment (docs/training.md, "Optional config keys")."""
@@ -116,8 +123,7 @@ class EnvConfig:
         r = self.residual
         gains = load_gains(REPO_ROOT / r["gains"]).with_twist_limit(
             r.get("twist_limit_scale", 1.0))
-        return ResidualSpec(gains, float(r["scale"]), r.get("space", "pwm"),
-                            r.get("allocation", "least-squares"), r.get("dofs", DOF_NAMES))
+        return _residual_spec(r, gains)
 
     @property
     def weights(self) -> task.RewardWeights:
@@ -190,8 +196,7 @@ class EnvConfig:
         except ConfigError as err:
             raise ValueError(f"residual.gains: {err}") from None
         try:  # the spec's own rules for the space and its allocation
-            ResidualSpec(gains, float(scale), r.get("space", "pwm"),
-                         r.get("allocation", "least-squares"), r.get("dofs", DOF_NAMES))
+            _residual_spec(r, gains)
         except ConfigError:
             raise ValueError(f"residual {expected}, got {r!r}") from None
 

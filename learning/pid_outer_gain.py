@@ -19,7 +19,7 @@ import sys
 
 from auvstack.vehicle import load_vehicle
 from controller_node.controllers import PIDController
-from controller_node.pid import TUNED_GAINS, CascadedPID, PIDGains, load_gains
+from controller_node.pid import TUNED_GAINS, PIDGains, load_gains
 from evaluation.front import FIVE, STIFF_GAINS, point
 from learning.pid_demonstrator import stiff_gains
 from power_monitor.model import PowerModel
@@ -52,7 +52,7 @@ def main(argv: list[str]) -> int:
           "| θ (rad) | t_s (s) | settled |\n|---|---|---|---|---|---|")
     for scale, kp in members:
         controller = PIDController(vehicle, STIFF_GAINS, "min-power")
-        controller.pid = CascadedPID(vehicle, soft_gains(scale, kp), allocation="min-power")
+        controller.pid.gains = soft_gains(scale, kp)  # as make front flies its members
         r = point(controller, vehicle, power)
         x, y, z, theta, t_s = (r[k] for k in FIVE)
         print(f"| attitude-stiff ×{scale:g}, kp ×{kp:g} | {r['power']:.1f} | {x:.3f} / "
