@@ -40,6 +40,15 @@ acts on (Fossen's surge, sway, heave, roll, pitch, yaw; default all six): the ot
 outputs are ignored, a_π ⊙ m with m the 0/1 mask, so that those DOFs fly the PID's own
 command whatever the policy outputs (the policy keeps 6 outputs, one per DOF).
 
+``fade_radius`` r (m, default 0: off) fades the correction out near the goal, in every
+space: κ above becomes
+
+    κ_eff = κ · min(1, ‖p − p_goal‖ / r),
+
+so that within r of the goal position the correction shrinks linearly to nothing and the
+hold is the PID's own (its integrators hold the vehicle's bias at almost no power), while
+the transit, where the watts and the RMSE are spent, stays the policy's to shape.
+
 A residual policy records its base PID (the gains, ν_max scale applied), κ and, for
 the wrench and twist spaces, the space and allocation in its metadata
 (:meth:`ResidualSpec.to_dict`), so that the vehicle runtime rebuilds the same
@@ -88,9 +97,13 @@ class ResidualSpec:
     space: str = "pwm"
     allocation: str = "least-squares"
     dofs: tuple[str, ...] = DOF_NAMES
+    fade_radius: float = 0.0  # m; 0: the correction acts at full κ everywhere
 
     def __post_init__(self):
         check_space(self.space)
+        if not (np.isfinite(self.fade_radius) and self.fade_radius >= 0):
+            raise ConfigError(f"residual fade_radius {self.fade_radius!r}: must be a distance "
+                              f">= 0 m (0: off)")
         check_allocation(self.allocation)
         object.__setattr__(self, "dofs", check_dofs(self.dofs, self.space))
         if self.space == "pwm" and self.allocation != "least-squares":
@@ -123,14 +136,26 @@ class ResidualSpec:
             out.update(space=self.space, allocation=self.allocation)
         if self.dofs != DOF_NAMES:
             out["dofs"] = list(self.dofs)
+        if self.fade_radius > 0:
+            out["fade_radius"] = float(self.fade_radius)
         return out
+
+    def fade(self, position, goal_position) -> np.ndarray:
+        """κ_eff / κ (N, 1) at ``position`` (N, 3): min(1, ‖p − p_goal‖ / r), or ones
+        without ``fade_radius`` (module docstring)."""
+        position = np.asarray(position, dtype=float).reshape(-1, 3)
+        if self.fade_radius == 0:
+            return np.ones((position.shape[0], 1))
+        distance = np.linalg.norm(position - np.asarray(goal_position, dtype=float), axis=-1)
+        return np.minimum(1.0, distance / self.fade_radius)[:, None]
 
     @classmethod
     def from_dict(cls, raw, source: str) -> ResidualSpec:
         """A policy's record (``metadata['residual']``), checked: a ConfigError names
         ``source`` and the key."""
         c = Checker(source)
-        c.keys(raw, "residual", {"gains", "scale"}, {"space", "allocation", "dofs"})
+        c.keys(raw, "residual", {"gains", "scale"}, {"space", "allocation", "dofs",
+                                                     "fade_radius"})
         scale = c.number(raw["scale"], "residual.scale", positive=True)
         if scale > MAX_SCALE:
             c.fail("residual.scale", f"must be at most {MAX_SCALE}, got {scale!r}")
@@ -145,8 +170,11 @@ class ResidualSpec:
             dofs = check_dofs(raw.get("dofs", DOF_NAMES), space)
         except ConfigError as err:
             c.fail("residual.dofs", str(err))
+        fade_radius = 0.0
+        if "fade_radius" in raw:
+            fade_radius = c.number(raw["fade_radius"], "residual.fade_radius", nonneg=True)
         return cls(gains_from_dict(raw["gains"], f"{source} (residual.gains)"), scale,
-                   space, allocation, dofs)
+                   space, allocation, dofs, fade_radius)
 
 
 def check_dofs(dofs, space: str) -> tuple[str, ...]:
@@ -195,6 +223,7 @@ class ResidualBase:
         self.pid.reset(n)
         # the twist space's inner loop runs in applied(), on the ν the step was observed at
         self.nu = np.zeros((n, DOF))
+        self.fade = np.ones((n, 1))  # κ_eff / κ at the position the step was observed at
 
     def _entries(self, pid: CascadedPID, position, quaternion, nu, goal_position,
                  goal_quaternion) -> np.ndarray:
@@ -212,19 +241,21 @@ class ResidualBase:
         or ν_d,PID / ν_max; advances the PID's integrators of every row (in the twist
         space the outer loop's only: the inner loop runs in :meth:`applied`)."""
         self.nu = np.array(nu, dtype=float).reshape(-1, DOF)
+        self.fade = self.spec.fade(position, goal_position)
         return self._entries(self.pid, position, quaternion, nu, goal_position,
                              goal_quaternion)
 
     def applied(self, base: np.ndarray, residual: np.ndarray) -> np.ndarray:
         """The action a (N, 8) the thrusters fly for the correction a_π ``residual`` on
         top of the base's entries ``base`` (module docstring, each space)."""
+        scale = self.spec.scale * self.fade
         if self.spec.space == "pwm":
-            return applied_action(base, residual, self.spec.scale)
+            return applied_action(base, residual, scale)
         residual = np.clip(residual, -1.0, 1.0) * self.dof_mask
         if self.spec.space == "wrench":
-            share = np.clip(np.asarray(base) + self.spec.scale * residual, -1.0, 1.0)
+            share = np.clip(np.asarray(base) + scale * residual, -1.0, 1.0)
             return task.pwm_to_action(self.pid.allocator.pwm(share * self.wrench_limit))
-        nu_d = (np.asarray(base) + self.spec.scale * residual) * self.twist_limit
+        nu_d = (np.asarray(base) + scale * residual) * self.twist_limit
         tau = self.pid.wrench_for_twist(self.nu, nu_d)
         return task.pwm_to_action(self.pid.allocator.pwm(tau))
 
@@ -241,15 +272,19 @@ class ResidualBase:
         """A demonstrator's command as the a_π that comes closest to flying it on top of
         ``base``: from its thrusters' ``action`` (PWM space), or from the body wrench it
         allocated (wrench space) or the twist its outer loop commanded (twist space),
-        ``command``, which those spaces need (:meth:`demonstrated`)."""
+        ``command``, which those spaces need (:meth:`demonstrated`). Where the
+        correction has faded out entirely (at the goal) the label is 0."""
+        # a floor on κ_eff: where it is 0 nothing flies, and the clipped label is 0·(…)
+        scale = self.spec.scale * np.maximum(self.fade, 1e-9)
+        acting = self.fade > 0
         if self.spec.space == "pwm":
-            return residual_label(action, base, self.spec.scale)
+            return residual_label(action, base, scale) * acting
         if command is None:
             raise ValueError(f"a {self.spec.space} residual's label needs the "
                              f"demonstrator's {self.spec.space}")
         limit = self.wrench_limit if self.spec.space == "wrench" else self.twist_limit
-        return residual_label(np.asarray(command) / limit, base, self.spec.scale) \
-            * self.dof_mask
+        return residual_label(np.asarray(command) / limit, base, scale) \
+            * self.dof_mask * acting
 
     def restart_rows(self, idx: np.ndarray, position, quaternion, nu, goal_position,
                      goal_quaternion) -> np.ndarray:
@@ -269,4 +304,5 @@ class ResidualBase:
         # where a fresh PID's own history stands after its first step).
         pid.prev_nu[idx] = nu
         self.nu[idx] = nu
+        self.fade[idx] = self.spec.fade(position, goal_position)
         return a

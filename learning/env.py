@@ -50,7 +50,8 @@ def _residual_spec(r: dict, gains) -> ResidualSpec:
     """The ResidualSpec of an ``env.residual`` mapping on ``gains`` (its defaults filled
     in); the spec checks the space, allocation and dofs itself."""
     return ResidualSpec(gains, float(r["scale"]), r.get("space", "pwm"),
-                        r.get("allocation", "least-squares"), r.get("dofs", DOF_NAMES))
+                        r.get("allocation", "least-squares"), r.get("dofs", DOF_NAMES),
+                        float(r.get("fade_radius", 0.0)))
 
 @dataclass
 class EnvConfig:
@@ -97,7 +98,8 @@ class EnvConfig:
     #: τ_PID / τ_max; ``twist``: the PID's commanded twist + κ a_π ⊙ ν_max, flown by
     #: its inner loop and allocation A, observing ν_d,PID / ν_max; each after the
     #: ``observation``'s entries. ``dofs: [surge, sway, ...]`` (wrench and twist
-    #: spaces): the DOFs the correction acts on, the others fly the PID's command
+    #: spaces): the DOFs the correction acts on, the others fly the PID's command;
+    #: ``fade_radius: r`` (m): κ fades linearly to 0 within r of the goal position
     #: (controller_node.residual). ``None``: the policy alone.
     residual: dict | None = None
 
@@ -178,17 +180,18 @@ class EnvConfig:
     def _validate_residual(self) -> None:
         r = self.residual
         expected = ("must be {gains: PATH, scale: κ[, twist_limit_scale: s, space: S, "
-                    "allocation: A, dofs: [D, ...]]}: a PID gains file relative to the "
-                    f"repository, 0 < κ <= {MAX_SCALE}, s > 0, S one of {list(SPACES)}, A one "
-                    f"of {list(ALLOCATIONS)} (least-squares for space pwm), each D one of "
-                    f"{list(DOF_NAMES)} (space wrench or twist)")
+                    "allocation: A, dofs: [D, ...], fade_radius: r]}: a PID gains file "
+                    f"relative to the repository, 0 < κ <= {MAX_SCALE}, s > 0, S one of "
+                    f"{list(SPACES)}, A one of {list(ALLOCATIONS)} (least-squares for space "
+                    f"pwm), each D one of {list(DOF_NAMES)} (space wrench or twist), r >= 0 m")
         if not (isinstance(r, dict) and {"gains", "scale"} <= set(r)
                 and set(r) <= {"gains", "scale", "twist_limit_scale", "space", "allocation",
-                               "dofs"}):
+                               "dofs", "fade_radius"}):
             raise ValueError(f"residual {expected}, got {r!r}")
         scale, twist = r["scale"], r.get("twist_limit_scale", 1.0)
+        fade = r.get("fade_radius", 0.0)
         if not (_is_number(scale) and 0 < scale <= MAX_SCALE and _is_number(twist)
-                and twist > 0 and isinstance(r["gains"], str)
+                and twist > 0 and _is_number(fade) and fade >= 0 and isinstance(r["gains"], str)
                 and (REPO_ROOT / r["gains"]).is_file()):
             raise ValueError(f"residual {expected}, got {r!r}")
         try:

@@ -223,8 +223,61 @@ def test_a_residuals_dofs_travel_in_its_record_and_bad_ones_say_what_to_write():
         ResidualSpec(spec.gains, 0.5, "pwm", dofs=("surge",))
 
 
-@pytest.mark.parametrize("space", [{}, WRENCH, TWIST, {**TWIST, "dofs": ["surge", "heave"]}],
-                         ids=["pwm", "wrench", "twist", "twist-surge-heave"])
+@pytest.mark.parametrize("space", [{}, TWIST], ids=["pwm", "twist"])
+def test_a_faded_residual_flies_the_pid_at_the_goal_and_full_kappa_beyond_its_radius(space):
+    """fade_radius r: κ_eff = κ min(1, d / r). At the goal the correction flies nothing
+    and the label is 0; beyond r it is the unfaded residual's; at r/2 it is κ / 2's."""
+    residual = np.array([0.6, -0.4, 0.8, -0.2, 0.3, 0.5, -0.7, 0.1])[:policy_dim(space)]
+    goal = np.array(EnvConfig().goal, dtype=float)
+
+    def applied(fade_radius, scale, offset):
+        batch = residual_env(1, scale=scale, fade_radius=fade_radius, **space)
+        batch.reset_indices(np.arange(1))
+        x = batch.state.x.copy()
+        x[0, 0:3] = goal + offset
+        batch.state = type(batch.state)(x=x, t=batch.state.t)
+        s = batch.state
+        base = batch.base.action(s.position, s.quaternion, s.nu, goal, task.GOAL_QUATERNION)
+        return batch, base, batch.base.applied(base, residual[None, :])
+
+    far = np.array([3.0, -4.0, 0.0])  # 5 m off
+    _, _, unfaded = applied(0.0, 0.5, far)
+    np.testing.assert_array_equal(applied(2.0, 0.5, far)[2], unfaded)
+    # 1 m: half of r = 2 m. The twist space's min-power allocation is an iterative solve
+    # that starts from its last solution, so the same wrench comes out 1e-4 apart.
+    np.testing.assert_allclose(applied(2.0, 0.5, far / 5.0)[2],
+                               applied(0.0, 0.25, far / 5.0)[2], atol=1e-3)
+    batch, base, at_goal = applied(2.0, 0.5, np.zeros(3))
+    np.testing.assert_allclose(at_goal, batch.base.applied(base, 0.0 * residual[None, :]),
+                               atol=1e-3)
+    assert np.abs(at_goal - applied(0.0, 0.5, np.zeros(3))[2]).max() > 0.05
+    command = None if not space else np.full((1, 6), 0.3)
+    np.testing.assert_array_equal(batch.base.label(np.full((1, 8), 0.3), base, command), 0.0)
+    assert batch.config.residual_spec().to_dict()["fade_radius"] == 2.0
+
+
+def policy_dim(space: dict) -> int:
+    return 8 if space.get("space", "pwm") == "pwm" else 6
+
+
+def test_a_residuals_fade_radius_travels_in_its_record_and_a_bad_one_names_its_key():
+    spec = EnvConfig(residual={"gains": GAINS, "scale": 0.5, "fade_radius": 0.5,
+                               **TWIST}).residual_spec()
+    record = spec.to_dict()
+    assert ResidualSpec.from_dict(record, "p.safetensors").fade_radius == 0.5
+    assert ResidualSpec.from_dict(record, "p.safetensors").to_dict() == record
+    assert "fade_radius" not in EnvConfig(residual={"gains": GAINS, "scale": 0.5, **TWIST}) \
+        .residual_spec().to_dict()  # off: the record is as it always was
+    for bad in (-0.5, "near", float("nan")):
+        with pytest.raises(ConfigError, match=r"p\.safetensors.*residual\.fade_radius"):
+            ResidualSpec.from_dict({**record, "fade_radius": bad}, "p.safetensors")
+        with pytest.raises(ValueError, match="fade_radius"):
+            EnvConfig(residual={"gains": GAINS, "scale": 0.5, "fade_radius": bad}).validate()
+
+
+@pytest.mark.parametrize("space", [{}, WRENCH, TWIST, {**TWIST, "dofs": ["surge", "heave"]},
+                                   {**TWIST, "dofs": ["surge", "sway"], "fade_radius": 1.5}],
+                         ids=["pwm", "wrench", "twist", "twist-surge-heave", "twist-faded"])
 def test_the_runtime_controller_flies_a_residual_policy_as_the_env_does(space):
     """PolicyController rebuilds the base PID from the policy's record and takes the env's
     observations step for step; the PWM is the env's applied action."""

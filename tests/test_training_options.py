@@ -48,6 +48,8 @@ from power_monitor.model import PowerModel
      "dofs: [surge, forward]}", "env.residual"),
     ("env.residual={gains: learning/config/pid_demo_hp.yaml, scale: 0.5, dofs: [surge]}",
      "env.residual"),
+    ("env.residual={gains: learning/config/pid_demo_hp.yaml, scale: 0.5, fade_radius: -1}",
+     "env.residual"),
 ])
 def test_a_bad_training_option_exits_2_with_one_line(override, needle):
     r = run_cli("-m", "learning.train", "--config", "learning/config/train_tqc_hp.yaml",
