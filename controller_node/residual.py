@@ -49,8 +49,9 @@ so that within r of the goal position the correction shrinks linearly to nothing
 hold is the PID's own (its integrators hold the vehicle's bias at almost no power), while
 the transit, where the watts and the RMSE are spent, stays the policy's to shape.
 
-A residual policy records its base PID (the gains, ν_max scale applied), κ and, for
-the wrench and twist spaces, the space and allocation in its metadata
+A residual policy records its base PID (the gains, ν_max scale applied), κ, for the
+wrench and twist spaces the space and allocation, and its dofs and fade radius where
+they are set, in its metadata
 (:meth:`ResidualSpec.to_dict`), so that the vehicle runtime rebuilds the same
 controller from the policy file alone.
 """
@@ -274,7 +275,7 @@ class ResidualBase:
         allocated (wrench space) or the twist its outer loop commanded (twist space),
         ``command``, which those spaces need (:meth:`demonstrated`). Where the
         correction has faded out entirely (at the goal) the label is 0."""
-        # a floor on κ_eff: where it is 0 nothing flies, and the clipped label is 0·(…)
+        # κ_eff = 0 flies no correction at all: divide by a floor there, then label 0
         scale = self.spec.scale * np.maximum(self.fade, 1e-9)
         acting = self.fade > 0
         if self.spec.space == "pwm":
