@@ -159,19 +159,43 @@ def observation(position, quaternion, nu, prev_action, goal_position=DEFAULT_GOA
     return np.clip(obs, -1.0, 1.0).astype(np.float32)
 
 
-def reward(e_p: np.ndarray, e_theta: np.ndarray, action: np.ndarray, prev_action: np.ndarray,
-           weights: RewardWeights, scale: float = 1.0) -> np.ndarray:
-    """The paper's reward r = r1 + r2 + r3 + r4 (eqs. 5a-5e), batched, times ``scale``."""
-    a1, a2, a3, a4, a5, a6 = weights.alpha
-    r1 = a1 * np.abs(e_p[..., 0]) + a2 * np.abs(e_p[..., 1]) + a3 * np.abs(e_p[..., 2])
-    r2 = a4 * np.linalg.norm(e_theta, axis=-1)
-    r3 = a5 * np.sum(np.abs(action - prev_action), axis=-1)
-    r4 = a6 * np.sum(np.abs(action), axis=-1)
-    return scale * (r1 + r2 + r3 + r4)
-
-
 #: 'paper': eq. 5 as written. 'metric': eq. 5 in the units Table II scores (reward_metric).
 REWARD_FORMS = ("paper", "metric")
+#: eq. 5's six terms, in the order of α1..α6 (``reward_terms``' last axis)
+REWARD_TERM_NAMES = ("x", "y", "z", "θ", "Σ|Δa|", "energy")
+
+
+def reward_terms(form: str, e_p: np.ndarray, e_theta: np.ndarray, action: np.ndarray,
+                 prev_action: np.ndarray, power_fraction: np.ndarray | None = None
+                 ) -> np.ndarray:
+    """(..., 6) the terms of eq. 5 before their weights, α1..α6's order: the reward is
+    ``reward_terms(...) @ α``. ``form`` 'paper' (eqs. 5a-5e): |e_x|, |e_y|, |e_z|, ‖e_θ‖,
+    Σ|a_t − a_{t−1}|, Σ|a_t|. 'metric' (``reward_metric``): e_x², e_y², e_z², ‖e_θ‖²,
+    Σ|a_t − a_{t−1}|, ``power_fraction``."""
+    if form not in REWARD_FORMS:
+        raise ValueError(f"reward form '{form}' unknown; choose one of {REWARD_FORMS}")
+    smoothness = np.sum(np.abs(action - prev_action), axis=-1)
+    if form == "paper":
+        errors = [np.abs(e_p[..., 0]), np.abs(e_p[..., 1]), np.abs(e_p[..., 2]),
+                  np.linalg.norm(e_theta, axis=-1)]
+        energy = np.sum(np.abs(action), axis=-1)
+    else:
+        if power_fraction is None:
+            raise ValueError("the metric reward form needs the thrusters' power_fraction")
+        errors = [e_p[..., 0] ** 2, e_p[..., 1] ** 2, e_p[..., 2] ** 2,
+                  np.sum(e_theta ** 2, axis=-1)]
+        energy = np.asarray(power_fraction, dtype=float)
+    return np.stack(errors + [smoothness, energy], axis=-1)
+
+
+def reward(e_p: np.ndarray, e_theta: np.ndarray, action: np.ndarray, prev_action: np.ndarray,
+           weights: RewardWeights, scale: float = 1.0) -> np.ndarray:
+    """The paper's reward r = r1 + r2 + r3 + r4 (eqs. 5a-5e), batched, times ``scale``::
+
+        r = α1|e_x| + α2|e_y| + α3|e_z| + α4‖e_θ‖ + α5 Σ|a_t − a_{t−1}| + α6 Σ|a_t|
+    """
+    terms = reward_terms("paper", e_p, e_theta, action, prev_action)
+    return scale * (terms @ np.asarray(weights.alpha))
 
 
 def reward_metric(e_p: np.ndarray, e_theta: np.ndarray, action: np.ndarray,
@@ -187,12 +211,8 @@ def reward_metric(e_p: np.ndarray, e_theta: np.ndarray, action: np.ndarray,
     P_full, P_full one T200's power at full forward thrust) instead of eq. 5e's Σ|a|,
     so it grows as the average power does (convex in the command). The smoothness term
     is eq. 5d's."""
-    a1, a2, a3, a4, a5, a6 = weights.alpha
-    r1 = a1 * e_p[..., 0] ** 2 + a2 * e_p[..., 1] ** 2 + a3 * e_p[..., 2] ** 2
-    r2 = a4 * np.sum(e_theta ** 2, axis=-1)
-    r3 = a5 * np.sum(np.abs(action - prev_action), axis=-1)
-    r4 = a6 * power_fraction
-    return scale * (r1 + r2 + r3 + r4)
+    terms = reward_terms("metric", e_p, e_theta, action, prev_action, power_fraction)
+    return scale * (terms @ np.asarray(weights.alpha))
 
 
 # --- start distributions -------------------------------------------------------------

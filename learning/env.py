@@ -384,13 +384,12 @@ class AUVBatch:
             self.state = dynamics.step(self.state, pwm, self.params)
         e_p, e_theta = task.pose_error(self.state.position, self.state.quaternion, self.goal,
                                        task.GOAL_QUATERNION)
-        if self.power is None:
-            r = task.reward(e_p, e_theta, action, self.prev_action, self.weights,
-                            self.config.reward_scale)
-        else:
-            fraction = self.power.watts(pwm).sum(axis=-1) / self.full_power_w
-            r = task.reward_metric(e_p, e_theta, action, self.prev_action, self.weights,
-                                   fraction, self.config.reward_scale)
+        fraction = None if self.power is None else \
+            self.power.watts(pwm).sum(axis=-1) / self.full_power_w
+        #: (n, 6) this step's eq. 5 terms before α and scale (learning.reward_calibration)
+        self.reward_terms = task.reward_terms(self.config.reward_form, e_p, e_theta, action,
+                                              self.prev_action, fraction)
+        r = self.config.reward_scale * (self.reward_terms @ np.asarray(self.weights.alpha))
         self.prev_action = action
         if self.base is not None:  # the base PID's command for the next step
             s = self.state
