@@ -298,6 +298,8 @@ class AUVBatch:
             else None
         self.steps = np.zeros(n, dtype=int)
         self.episode_return = np.zeros(n)
+        #: (n, 6) the last step's eq. 5 terms before α and scale (task.reward_terms)
+        self.reward_terms = np.zeros((n, len(task.REWARD_TERM_NAMES)))
         self.episode_delay = np.zeros(n)  # s, with ``latency``: this episode's steady part
         spec = config.residual_spec()
         self.base = None if spec is None else ResidualBase(self.vehicle, spec, n)
@@ -386,7 +388,6 @@ class AUVBatch:
                                        task.GOAL_QUATERNION)
         fraction = None if self.power is None else \
             self.power.watts(pwm).sum(axis=-1) / self.full_power_w
-        #: (n, 6) this step's eq. 5 terms before α and scale (learning.reward_calibration)
         self.reward_terms = task.reward_terms(self.config.reward_form, e_p, e_theta, action,
                                               self.prev_action, fraction)
         r = self.config.reward_scale * (self.reward_terms @ np.asarray(self.weights.alpha))
