@@ -193,6 +193,12 @@ def paper_return(traj: Trajectories, weights: task.RewardWeights, scale: float =
 def step_rewards(traj: Trajectories, weights: task.RewardWeights,
                  scale: float = 0.1) -> np.ndarray:
     """(K, N) reward of every step of ``traj`` (``paper_return`` sums them)."""
+    return scale * (step_reward_terms(traj) @ np.asarray(weights.alpha))
+
+
+def step_reward_terms(traj: Trajectories) -> np.ndarray:
+    """(K, N, 6) the paper-form terms of eq. 5 (``task.reward_terms``, before α) of every
+    step of ``traj``; a(t−1) = 0 at the start."""
     action = task.pwm_to_action(traj.pwm)
     prev = np.concatenate([np.zeros_like(action[:1]), action[:-1]])
-    return task.reward(traj.pos_err[1:], traj.att_err[1:], action, prev, weights, scale)
+    return task.reward_terms("paper", traj.pos_err[1:], traj.att_err[1:], action, prev)

@@ -282,6 +282,7 @@ class AUVBatch:
         self.params = dynamics.make_params(self.vehicle, n)
         self.nominal_params = dynamics.make_params(self.vehicle, 1)
         self.weights = config.weights
+        self.alpha = np.asarray(self.weights.alpha)  # eq. 5's α1..α6, for each step's reward
         #: with ``reward_form: metric``: the power model the evaluation scores with, and one
         #: thruster's watts at full forward thrust
         self.power = None
@@ -390,7 +391,7 @@ class AUVBatch:
             self.power.watts(pwm).sum(axis=-1) / self.full_power_w
         self.reward_terms = task.reward_terms(self.config.reward_form, e_p, e_theta, action,
                                               self.prev_action, fraction)
-        r = self.config.reward_scale * (self.reward_terms @ np.asarray(self.weights.alpha))
+        r = self.config.reward_scale * (self.reward_terms @ self.alpha)
         self.prev_action = action
         if self.base is not None:  # the base PID's command for the next step
             s = self.state

@@ -61,13 +61,10 @@ def matching_metric_alpha(paper_alpha, paper_sums: np.ndarray,
 def parse_alpha(text: str) -> tuple[float, ...]:
     """``--paper-alpha``: six numbers <= 0, comma-separated."""
     try:
-        alpha = tuple(float(v) for v in text.split(","))
+        return task.RewardWeights(tuple(float(v) for v in text.split(","))).alpha
     except ValueError:
-        alpha = ()
-    if len(alpha) != 6 or any(not a <= 0 for a in alpha):
         raise ConfigError(f"--paper-alpha '{text}': give six numbers <= 0, comma-separated "
-                          f"(α1..α6 of eq. 5), e.g. -4,-4,-3,-1.7,-0.8,-0.3")
-    return alpha
+                          f"(α1..α6 of eq. 5), e.g. -4,-4,-3,-1.7,-0.8,-0.3") from None
 
 
 def calibrate(recipe: str, episodes: int, seed: int, paper_alpha: tuple | None,

@@ -7,7 +7,7 @@ For each controller the mean episode return of the paper's reward (eqs. 5a-5e, T
 weights, × 0.1 as in training: ``evaluation.rollout.paper_return``) split into its
 terms α1|e_x|, α2|e_y|, α3|e_z|, α4 θ, α5 Σ|ΔT|, α6 Σ|T|, over the whole 40 s and over
 the hold phase after 7 s (every controller here has settled by then on average). The
-terms are ``evaluation.rollout.step_rewards`` with all but one weight set to 0, so they add
+terms are ``evaluation.rollout.step_reward_terms``, each times its weight, so they add
 up to the return TQC maximises. A second table: how fast each one gets there (mean θ
 and |e_z| over the grid at 1, 2, 4 and 7 s) and the attitude trim it holds at 40 s (mean
 |θ_x|, |θ_y|, |θ_z| of e_θ, eq. 3). A third: the 27 grid starts that are already level
@@ -25,7 +25,7 @@ import numpy as np
 from auvstack.vehicle import load_vehicle
 from controller_node import task
 from controller_node.controllers import load_controller
-from evaluation.rollout import paper_grid, paper_return, rollout, step_rewards
+from evaluation.rollout import paper_grid, paper_return, rollout, step_reward_terms
 
 TERMS = ("x", "y", "z", "θ", "Σ|ΔT|", "Σ|T|")
 HOLD_FROM_STEP = 140  # 7 s of 50 ms steps
@@ -36,12 +36,8 @@ TRANSLATION_STEPS = (40, 80, 120)  # 2, 4, 6 s
 def term_returns(traj, weights: task.RewardWeights, scale: float = 0.1,
                  first_step: int = 0) -> np.ndarray:
     """(6,) mean over episodes of each term's return from ``first_step`` on."""
-    out = np.empty(len(TERMS))
-    for i in range(len(TERMS)):
-        alone = task.RewardWeights(tuple(a if j == i else 0.0
-                                         for j, a in enumerate(weights.alpha)))
-        out[i] = step_rewards(traj, alone, scale)[first_step:].sum(axis=0).mean()
-    return out
+    terms = step_reward_terms(traj)[first_step:].sum(axis=0).mean(axis=0)
+    return scale * np.asarray(weights.alpha) * terms
 
 
 def row(cells) -> str:
