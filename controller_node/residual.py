@@ -29,13 +29,27 @@ so |ν_d| ≤ (1 + κ) ν_max; the policy observes ν_d,PID / ν_max. It shapes 
 vehicle goes where (the family's outer loop cruises at ν_max whatever the distance)
 while the inner loop keeps tracking, integrators and anti-windup included.
 
+``twist-limit``: the correction sets how fast the PID's outer loop may command, not what
+it commands: each DOF's commanded-twist limit ν_max (the saturation of Boré et al.,
+eqs. 1-3) is scaled by a power of two,
+
+    ν_max,eff = ν_max ⊙ 2^(κ · a_π),    ν_d = sat(Kp_o e_η + Ki_o ∫e_η dt, ν_max,eff),
+
+and the inner loop and allocation fly ν_d; the policy observes ν_d,PID / ν_max, the
+command at the base's own limit. With κ = 1 each limit spans ν_max / 2 to 2 ν_max. A
+speed scheduled on the distance to go is what this space makes easy to learn: the drag
+power grows as the cube of the speed (Fossen 2021, eq. 6.63: quadratic damping) while
+the squared error a faster run saves is largest far from the goal, so the trade of
+eq. 5 favours running fast when far and slower on the last metres, and the family's
+outer loop cruises at one ν_max whatever the distance.
+
 In each space the policy observes the task's observation
 (:func:`controller_node.task.observation`) followed by its base's entries, the task's
 previous action is the a that was flown, and at a_π = 0 the controller is the PID
 itself, gains, integrators and anti-windup included, so learning starts from the
 PID's accuracy and robustness instead of from a clone of it.
 
-In the wrench and twist spaces ``dofs`` may name the degrees of freedom the correction
+In the wrench, twist and twist-limit spaces ``dofs`` may name the degrees of freedom the correction
 acts on (Fossen's surge, sway, heave, roll, pitch, yaw; default all six): the others'
 outputs are ignored, a_π ⊙ m with m the 0/1 mask, so that those DOFs fly the PID's own
 command whatever the policy outputs (the policy keeps 6 outputs, one per DOF).
@@ -50,7 +64,7 @@ hold is the PID's own (its integrators hold the vehicle's bias at almost no powe
 the transit, where the watts and the RMSE are spent, stays the policy's to shape.
 
 A residual policy records its base PID (the gains, ν_max scale applied), κ, for the
-wrench and twist spaces the space and allocation, and its dofs and fade radius where
+wrench, twist and twist-limit spaces the space and allocation, and its dofs and fade radius where
 they are set, in its metadata
 (:meth:`ResidualSpec.to_dict`), so that the vehicle runtime rebuilds the same
 controller from the policy file alone.
@@ -70,14 +84,14 @@ from controller_node.allocation import ALLOCATIONS, check_allocation
 from controller_node.pid import CascadedPID, PIDGains, gains_from_dict
 
 MAX_SCALE = 2.0  # κ: beyond 2 the residual alone spans the whole command range twice
-SPACES = ("pwm", "wrench", "twist")
+SPACES = ("pwm", "wrench", "twist", "twist-limit")
 DOF = 6
 DOF_NAMES = ("surge", "sway", "heave", "roll", "pitch", "yaw")  # Fossen 2021, Table 2.1
 
 
 def policy_action_dim(space: str) -> int:
     """Entries of a residual policy's output a_π in ``space``: one per thruster (``pwm``),
-    or one per DOF (``wrench``, ``twist``)."""
+    or one per DOF (``wrench``, ``twist``, ``twist-limit``)."""
     return task.ACT_DIM if space == "pwm" else DOF
 
 
@@ -109,7 +123,8 @@ class ResidualSpec:
         object.__setattr__(self, "dofs", check_dofs(self.dofs, self.space))
         if self.space == "pwm" and self.allocation != "least-squares":
             raise ConfigError(f"residual allocation '{self.allocation}' needs space "
-                              f"'wrench' or 'twist': a PWM residual corrects the "
+                              f"'wrench', 'twist' or 'twist-limit': a PWM residual "
+                              f"corrects the "
                               f"thrusters' commands "
                               f"after the allocation")
 
@@ -180,8 +195,8 @@ class ResidualSpec:
 
 def check_dofs(dofs, space: str) -> tuple[str, ...]:
     """``dofs`` as a tuple in :data:`DOF_NAMES` order if it names one or more of them,
-    each once, and ``space`` is wrench or twist where it is not all six; else a
-    ConfigError that says what to write."""
+    each once, and ``space`` is wrench, twist or twist-limit where it is not all six; else
+    a ConfigError that says what to write."""
     if isinstance(dofs, str) or not isinstance(dofs, (list, tuple)) or not dofs \
             or len(set(dofs)) != len(dofs) or not set(dofs) <= set(DOF_NAMES):
         raise ConfigError(f"residual dofs {dofs!r}: name one or more of {list(DOF_NAMES)}, "
@@ -189,7 +204,7 @@ def check_dofs(dofs, space: str) -> tuple[str, ...]:
     ordered = tuple(n for n in DOF_NAMES if n in dofs)
     if ordered != DOF_NAMES and space == "pwm":
         raise ConfigError(f"residual dofs {list(dofs)}: a PWM residual corrects every "
-                          f"thruster; dofs needs space 'wrench' or 'twist'")
+                          f"thruster; dofs needs space 'wrench', 'twist' or 'twist-limit'")
     return ordered
 
 
@@ -225,6 +240,9 @@ class ResidualBase:
         # the twist space's inner loop runs in applied(), on the ν the step was observed at
         self.nu = np.zeros((n, DOF))
         self.fade = np.ones((n, 1))  # κ_eff / κ at the position the step was observed at
+        # the twist-limit space's outer loop runs in applied() too, on the pose observed
+        self.pose = (np.zeros((n, 3)), np.tile([1.0, 0.0, 0.0, 0.0], (n, 1)),
+                     np.zeros((n, 3)), np.tile([1.0, 0.0, 0.0, 0.0], (n, 1)))
 
     def _entries(self, pid: CascadedPID, position, quaternion, nu, goal_position,
                  goal_quaternion) -> np.ndarray:
@@ -234,15 +252,32 @@ class ResidualBase:
         if self.spec.space == "wrench":
             tau = pid.wrench(position, quaternion, nu, goal_position, goal_quaternion)
             return tau / self.wrench_limit
+        if self.spec.space == "twist-limit":  # observed only: applied() advances ∫e_η
+            integral = pid.int_outer.copy()
+            nu_d = pid.twist_command(position, quaternion, nu, goal_position, goal_quaternion)
+            pid.int_outer = integral
+            return nu_d / self.twist_limit
         nu_d = pid.twist_command(position, quaternion, nu, goal_position, goal_quaternion)
         return nu_d / self.twist_limit
+
+    @staticmethod
+    def _rows(position, quaternion, goal_position, goal_quaternion) -> tuple:
+        """The pose and goal of each row, goals broadcast, as the outer loop takes them."""
+        position = np.array(position, dtype=float).reshape(-1, 3)
+        n = position.shape[0]
+        return (position, np.array(quaternion, dtype=float).reshape(n, 4),
+                np.broadcast_to(np.asarray(goal_position, dtype=float), (n, 3)).copy(),
+                np.broadcast_to(np.asarray(goal_quaternion, dtype=float), (n, 4)).copy())
 
     def action(self, position, quaternion, nu, goal_position, goal_quaternion) -> np.ndarray:
         """The base's entries (N, ``spec.base_dim``) for this step: a_PID, τ_PID / τ_max,
         or ν_d,PID / ν_max; advances the PID's integrators of every row (in the twist
-        space the outer loop's only: the inner loop runs in :meth:`applied`)."""
+        space the outer loop's only, in the twist-limit space neither: the loops they
+        belong to run in :meth:`applied`)."""
         self.nu = np.array(nu, dtype=float).reshape(-1, DOF)
         self.fade = self.spec.fade(position, goal_position)
+        if self.spec.space == "twist-limit":
+            self.pose = self._rows(position, quaternion, goal_position, goal_quaternion)
         return self._entries(self.pid, position, quaternion, nu, goal_position,
                              goal_quaternion)
 
@@ -256,23 +291,32 @@ class ResidualBase:
         if self.spec.space == "wrench":
             share = np.clip(np.asarray(base) + scale * residual, -1.0, 1.0)
             return task.pwm_to_action(self.pid.allocator.pwm(share * self.wrench_limit))
-        nu_d = (np.asarray(base) + scale * residual) * self.twist_limit
+        if self.spec.space == "twist-limit":
+            position, quaternion, goal_position, goal_quaternion = self.pose
+            nu_d = self.pid.twist_command(position, quaternion, self.nu, goal_position,
+                                          goal_quaternion,
+                                          self.twist_limit * 2.0 ** (scale * residual))
+        else:
+            nu_d = (np.asarray(base) + scale * residual) * self.twist_limit
         tau = self.pid.wrench_for_twist(self.nu, nu_d)
         return task.pwm_to_action(self.pid.allocator.pwm(tau))
 
     def demonstrated(self, pid: CascadedPID | None) -> np.ndarray | None:
         """What a PID demonstrator's last step gives :meth:`label` in this space: its
-        body wrench (``wrench``), its commanded twist (``twist``); None for ``pwm``, or
-        without a PID."""
+        body wrench (``wrench``), its commanded twist (``twist``), its ν_max per row
+        (``twist-limit``); None for ``pwm``, or without a PID."""
         if pid is None or self.spec.space == "pwm":
             return None
+        if self.spec.space == "twist-limit":
+            return np.broadcast_to(pid.gains.outer.output_limit, pid.last_nu_d.shape).copy()
         return pid.last_tau if self.spec.space == "wrench" else pid.last_nu_d
 
     def label(self, action: np.ndarray, base: np.ndarray,
               command: np.ndarray | None = None) -> np.ndarray:
         """A demonstrator's command as the a_π that comes closest to flying it on top of
         ``base``: from its thrusters' ``action`` (PWM space), or from the body wrench it
-        allocated (wrench space) or the twist its outer loop commanded (twist space),
+        allocated (wrench space), the twist its outer loop commanded (twist space) or
+        its ν_max (twist-limit space: the a_π with 2^(κ a_π) = its ν_max / the base's),
         ``command``, which those spaces need (:meth:`demonstrated`). Where the
         correction has faded out entirely (at the goal) the label is 0."""
         # κ_eff = 0 flies no correction at all: divide by a floor there, then label 0
@@ -283,6 +327,9 @@ class ResidualBase:
         if command is None:
             raise ValueError(f"a {self.spec.space} residual's label needs the "
                              f"demonstrator's {self.spec.space}")
+        if self.spec.space == "twist-limit":
+            return residual_label(np.log2(np.asarray(command) / self.twist_limit), 0.0,
+                                  scale) * self.dof_mask * acting
         limit = self.wrench_limit if self.spec.space == "wrench" else self.twist_limit
         return residual_label(np.asarray(command) / limit, base, scale) \
             * self.dof_mask * acting
@@ -305,5 +352,8 @@ class ResidualBase:
         # where a fresh PID's own history stands after its first step).
         pid.prev_nu[idx] = nu
         self.nu[idx] = nu
+        for rows, value in zip(self.pose, self._rows(position, quaternion, goal_position,
+                                                     goal_quaternion), strict=True):
+            rows[idx] = value
         self.fade[idx] = self.spec.fade(position, goal_position)
         return a

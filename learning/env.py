@@ -183,7 +183,8 @@ class EnvConfig:
                     "allocation: A, dofs: [D, ...], fade_radius: r]}: a PID gains file "
                     f"relative to the repository, 0 < κ <= {MAX_SCALE}, s > 0, S one of "
                     f"{list(SPACES)}, A one of {list(ALLOCATIONS)} (least-squares for space "
-                    f"pwm), each D one of {list(DOF_NAMES)} (space wrench or twist), r >= 0 m")
+                    f"pwm), each D one of {list(DOF_NAMES)} (space wrench, twist or "
+                    f"twist-limit), r >= 0 m")
         if not (isinstance(r, dict) and {"gains", "scale"} <= set(r)
                 and set(r) <= {"gains", "scale", "twist_limit_scale", "space", "allocation",
                                "dofs", "fade_radius"}):
@@ -361,8 +362,8 @@ class AUVBatch:
     def expert_label(self, action: np.ndarray, command: np.ndarray | None = None) -> np.ndarray:
         """A demonstrator's command ``action`` (N, 8) as the policy's output: itself, or
         for a residual policy the residual that flies it on top of this step's base PID
-        (a wrench or twist residual's from the demonstrator's body wrench or commanded
-        twist ``command`` (N, 6), ``ResidualBase.demonstrated``)."""
+        (a wrench, twist or twist-limit residual's from the demonstrator's body wrench,
+        commanded twist or ν_max, ``command`` (N, 6), ``ResidualBase.demonstrated``)."""
         if self.base is None:
             return action
         return self.base.label(action, self.base_action, command)

@@ -22,6 +22,7 @@ GAINS = "learning/config/pid_demo_hp_robust.yaml"
 
 WRENCH = {"space": "wrench", "allocation": "min-power"}
 TWIST = {"space": "twist", "allocation": "min-power"}
+TWIST_LIMIT = {"space": "twist-limit", "allocation": "min-power"}
 
 
 def residual_env(n: int, scale: float = 0.5, twist: float = 1.0, seed: int = 3,
@@ -129,11 +130,12 @@ def test_a_wrench_residual_flies_the_clipped_wrench_by_its_allocation():
         batch.expert_label(np.zeros((3, 8)))
 
 
-def test_a_zero_twist_residual_flies_the_min_power_pid_through_resets_and_labels_zero():
-    """Space twist: at a_π = 0 the thrusters fly the base PID (ν_max × 0.7, min-power), also
-    in rows that restart while the others fly on; the policy observes
+@pytest.mark.parametrize("space", [TWIST, TWIST_LIMIT], ids=["twist", "twist-limit"])
+def test_a_zero_twist_residual_flies_the_min_power_pid_through_resets_and_labels_zero(space):
+    """Spaces twist and twist-limit: at a_π = 0 the thrusters fly the base PID (ν_max × 0.7,
+    min-power), also in rows that restart while the others fly on; the policy observes
     ν_d,PID / ν_max, and that PID's own flights label a_π = 0 exactly."""
-    batch = residual_env(4, twist=0.7, **TWIST)
+    batch = residual_env(4, twist=0.7, **space)
     batch.reset_indices(np.arange(4))
     assert batch.config.action_dim == 6 and batch.base_action.shape == (4, 6)
     gains = load_gains(GAINS).with_twist_limit(0.7)
@@ -150,7 +152,8 @@ def test_a_zero_twist_residual_flies_the_min_power_pid_through_resets_and_labels
         expected = pid.act(s.position, s.quaternion, s.nu, batch.goal, task.GOAL_QUATERNION)
         np.testing.assert_allclose(batch.observe()[:, -6:],
                                    pid.pid.last_nu_d / gains.outer.output_limit, atol=1e-6)
-        label = batch.expert_label(task.pwm_to_action(expected), pid.pid.last_nu_d)
+        label = batch.expert_label(task.pwm_to_action(expected),
+                                   batch.base.demonstrated(pid.pid))
         np.testing.assert_array_equal(label, np.zeros((4, 6)))
         batch.step(label)
         np.testing.assert_allclose(task.action_to_pwm(batch.prev_action), expected, atol=1e-9)
@@ -185,7 +188,45 @@ def test_a_twist_residual_flies_the_corrected_twist_through_the_pids_inner_loop(
         np.zeros((3, 8)), target * gains.outer.output_limit), target, atol=1e-12)
 
 
-@pytest.mark.parametrize("space", [WRENCH, TWIST], ids=["wrench", "twist"])
+def test_a_twist_limit_residual_scales_each_dofs_limit_by_a_power_of_two():
+    """ν_max,eff = ν_max ⊙ 2^(κ a_π): the PID's own outer loop saturates at that limit (its
+    integrator advanced once per step, by the flown loop), its inner loop tracks the
+    result, min-power allocates it; a demonstrator at twice the base's ν_max labels
+    a_π = 1 / κ, clipped to 1."""
+    from controller_node.pid import CascadedPID
+
+    batch = residual_env(3, scale=0.5, twist=0.7, **TWIST_LIMIT)
+    batch.reset_indices(np.arange(3))
+    gains = load_gains(GAINS).with_twist_limit(0.7)
+    pid = CascadedPID(batch.vehicle, gains, allocation="min-power")
+    pid.reset(3)
+    residual = np.array([[1.0] * 6, [-1.0] * 6, [0.3, -0.2, 0.1, 0.0, 0.05, -0.1]])
+    limit = gains.outer.output_limit * 2.0 ** (0.5 * residual)
+    for _ in range(30):
+        s = batch.state
+        observed = CascadedPID(batch.vehicle, gains)
+        observed.int_outer = pid.int_outer.copy()
+        nu_d = observed.twist_command(s.position, s.quaternion, s.nu, batch.goal,
+                                      task.GOAL_QUATERNION)
+        np.testing.assert_allclose(batch.base_action, nu_d / gains.outer.output_limit,
+                                   atol=1e-12)
+        commanded = pid.twist_command(s.position, s.quaternion, s.nu, batch.goal,
+                                      task.GOAL_QUATERNION, limit)
+        expected = pid.allocator.pwm(pid.wrench_for_twist(s.nu, commanded))
+        batch.step(residual)
+        np.testing.assert_allclose(task.action_to_pwm(batch.prev_action), expected, atol=1e-9)
+    assert np.any(np.abs(commanded) > gains.outer.output_limit + 1e-9)  # beyond ν_max
+    np.testing.assert_allclose(batch.base.pid.int_outer, pid.int_outer, atol=1e-12)
+    label = batch.expert_label(np.zeros((3, 8)), np.tile(2.0 * gains.outer.output_limit,
+                                                         (3, 1)))
+    np.testing.assert_array_equal(label, 1.0)
+    label = batch.expert_label(np.zeros((3, 8)), np.tile(gains.outer.output_limit * 2 ** 0.25,
+                                                         (3, 1)))
+    np.testing.assert_allclose(label, 0.5, atol=1e-12)
+
+
+@pytest.mark.parametrize("space", [WRENCH, TWIST, TWIST_LIMIT],
+                         ids=["wrench", "twist", "twist-limit"])
 def test_a_residual_on_some_dofs_ignores_the_others_outputs(space):
     """dofs [surge, sway]: the policy's heave..yaw outputs change nothing (those DOFs fly
     the PID's command), its surge output does; a demonstrator's label is 0 outside them."""
@@ -219,11 +260,11 @@ def test_a_residuals_dofs_travel_in_its_record_and_bad_ones_say_what_to_write():
     for bad in (["surge", "surge"], [], "surge", ["forward"]):
         with pytest.raises(ConfigError, match=r"p\.safetensors.*residual\.dofs"):
             ResidualSpec.from_dict({**record, "dofs": bad}, "p.safetensors")
-    with pytest.raises(ConfigError, match="needs space 'wrench' or 'twist'"):
+    with pytest.raises(ConfigError, match="needs space 'wrench', 'twist' or 'twist-limit'"):
         ResidualSpec(spec.gains, 0.5, "pwm", dofs=("surge",))
 
 
-@pytest.mark.parametrize("space", [{}, TWIST], ids=["pwm", "twist"])
+@pytest.mark.parametrize("space", [{}, TWIST, TWIST_LIMIT], ids=["pwm", "twist", "twist-limit"])
 def test_a_faded_residual_flies_the_pid_at_the_goal_and_full_kappa_beyond_its_radius(space):
     """fade_radius r: κ_eff = κ min(1, d / r). At the goal the correction flies nothing
     and the label is 0; beyond r it is the unfaded residual's; at r/2 it is κ / 2's."""
@@ -250,7 +291,8 @@ def test_a_faded_residual_flies_the_pid_at_the_goal_and_full_kappa_beyond_its_ra
     batch, base, at_goal = applied(2.0, 0.5, np.zeros(3))
     np.testing.assert_allclose(at_goal, batch.base.applied(base, 0.0 * residual[None, :]),
                                atol=1e-3)
-    assert np.abs(at_goal - applied(0.0, 0.5, np.zeros(3))[2]).max() > 0.05
+    if space.get("space") != "twist-limit":  # at the goal no limit binds, faded or not
+        assert np.abs(at_goal - applied(0.0, 0.5, np.zeros(3))[2]).max() > 0.05
     command = None if not space else np.full((1, 6), 0.3)
     np.testing.assert_array_equal(batch.base.label(np.full((1, 8), 0.3), base, command), 0.0)
     assert batch.config.residual_spec().to_dict()["fade_radius"] == 2.0
@@ -276,8 +318,10 @@ def test_a_residuals_fade_radius_travels_in_its_record_and_a_bad_one_names_its_k
 
 
 @pytest.mark.parametrize("space", [{}, WRENCH, TWIST, {**TWIST, "dofs": ["surge", "heave"]},
-                                   {**TWIST, "dofs": ["surge", "sway"], "fade_radius": 1.5}],
-                         ids=["pwm", "wrench", "twist", "twist-surge-heave", "twist-faded"])
+                                   {**TWIST, "dofs": ["surge", "sway"], "fade_radius": 1.5},
+                                   {**TWIST_LIMIT, "fade_radius": 0.25}],
+                         ids=["pwm", "wrench", "twist", "twist-surge-heave", "twist-faded",
+                              "twist-limit"])
 def test_the_runtime_controller_flies_a_residual_policy_as_the_env_does(space):
     """PolicyController rebuilds the base PID from the policy's record and takes the env's
     observations step for step; the PWM is the env's applied action."""
@@ -339,7 +383,8 @@ def test_a_residual_policy_file_carries_its_base_pid_and_refuses_a_broken_record
                              "bad.safetensors"))
 
 
-@pytest.mark.parametrize("space", [{}, WRENCH, TWIST], ids=["pwm", "wrench", "twist"])
+@pytest.mark.parametrize("space", [{}, WRENCH, TWIST, TWIST_LIMIT],
+                         ids=["pwm", "wrench", "twist", "twist-limit"])
 def test_a_residual_training_run_exports_a_policy_the_runtime_flies(tmp_path, space):
     """A seconds-long residual run seeded with its PID's flights: its export and its
     snapshots record the base PID, and the runtime flies the trained actor's a_π on top
