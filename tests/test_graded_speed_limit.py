@@ -53,7 +53,24 @@ def test_a_per_row_twist_limit_saturates_each_row_at_its_own_limit():
 
 
 def test_a_bad_member_or_grading_says_what_to_write():
-    with pytest.raises(SystemExit, match="SCALE:D0:EXPONENT:CAP"):
+    with pytest.raises(SystemExit, match=r"SCALE:D0:EXPONENT:CAP\[:FLOOR\]"):
         graded.parse_member("0.7:3")
     with pytest.raises(ValueError, match="CAP >= 1"):
         graded.GradedLimitPID(load_vehicle("mola"), load_gains(STIFF_GAINS), 3.0, 0.5, 0.5)
+
+
+def test_graded_per_axis_with_a_floor_runs_slower_on_the_middle_metres():
+    """--per-axis with FLOOR 0.5: each body axis's limit is ν_max × clip((|e_i| / D0)^k,
+    0.5, cap); heave ungraded keeps ν_max, and the angular limit takes its own scale."""
+    vehicle = load_vehicle("mola")
+    gains = load_gains(STIFF_GAINS).with_twist_limit(0.8)
+    pid = graded.GradedLimitPID(vehicle, gains, d0=2.0, exponent=0.5, cap=2.0, floor=0.5,
+                                per_axis=True, heave_graded=False, angular_scale=0.75)
+    limit = pid.graded_limit(np.array([[-8.0, 0.25, 3.0]]), LEVEL[None], GOAL, LEVEL)
+    nu_max = gains.outer.output_limit
+    np.testing.assert_allclose(limit[0, :3], nu_max[:3] * [2.0, 0.5, 1.0])
+    np.testing.assert_allclose(limit[0, 3:], nu_max[3:] * 0.75)
+    assert graded.parse_member("0.8:2:0.5:2:0.5") == (0.8, 2.0, 0.5, 2.0, 0.5)
+    assert graded.parse_member("0.8:2:0.5:2")[-1] == 1.0
+    with pytest.raises(ValueError, match="FLOOR <= 1"):
+        graded.GradedLimitPID(vehicle, gains, 2.0, 0.5, 2.0, floor=1.5)
