@@ -49,10 +49,10 @@ previous action is the a that was flown, and at a_π = 0 the controller is the P
 itself, gains, integrators and anti-windup included, so learning starts from the
 PID's accuracy and robustness instead of from a clone of it.
 
-In the wrench, twist and twist-limit spaces ``dofs`` may name the degrees of freedom the correction
-acts on (Fossen's surge, sway, heave, roll, pitch, yaw; default all six): the others'
-outputs are ignored, a_π ⊙ m with m the 0/1 mask, so that those DOFs fly the PID's own
-command whatever the policy outputs (the policy keeps 6 outputs, one per DOF).
+In the wrench, twist and twist-limit spaces ``dofs`` may name the degrees of freedom the
+correction acts on (Fossen's surge, sway, heave, roll, pitch, yaw; default all six): the
+others' outputs are ignored, a_π ⊙ m with m the 0/1 mask, so that those DOFs fly the
+PID's own command whatever the policy outputs (the policy keeps 6 outputs, one per DOF).
 
 ``fade_radius`` r (m, default 0: off) fades the correction out near the goal, in every
 space: κ above becomes
@@ -64,10 +64,9 @@ hold is the PID's own (its integrators hold the vehicle's bias at almost no powe
 the transit, where the watts and the RMSE are spent, stays the policy's to shape.
 
 A residual policy records its base PID (the gains, ν_max scale applied), κ, for the
-wrench, twist and twist-limit spaces the space and allocation, and its dofs and fade radius where
-they are set, in its metadata
-(:meth:`ResidualSpec.to_dict`), so that the vehicle runtime rebuilds the same
-controller from the policy file alone.
+wrench, twist and twist-limit spaces the space and allocation, and its dofs and fade
+radius where they are set, in its metadata (:meth:`ResidualSpec.to_dict`), so that the
+vehicle runtime rebuilds the same controller from the policy file alone.
 """
 
 from __future__ import annotations
@@ -124,9 +123,7 @@ class ResidualSpec:
         if self.space == "pwm" and self.allocation != "least-squares":
             raise ConfigError(f"residual allocation '{self.allocation}' needs space "
                               f"'wrench', 'twist' or 'twist-limit': a PWM residual "
-                              f"corrects the "
-                              f"thrusters' commands "
-                              f"after the allocation")
+                              f"corrects the thrusters' commands after the allocation")
 
     @property
     def action_dim(self) -> int:
