@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import contextlib
 import functools
+import re
 import shlex
 import sys
 from concurrent.futures import ProcessPoolExecutor
@@ -51,6 +52,9 @@ DEFAULT_SCALES = tuple(round(0.4 + 0.1 * i, 1) for i in range(9))
 # ×0.8 (they draw 4-5 % less than least squares at the same scale).
 DEFAULT_MIN_POWER_SCALES = (0.73, 0.83)
 FIVE = ("rmse_x", "rmse_y", "rmse_z", "rmse_theta", "settling_time_s")
+FIVE_NAMES = {"rmse_x": "x", "rmse_y": "y", "rmse_z": "z", "rmse_theta": "θ",
+              "settling_time_s": "t_s"}
+SEED_SUFFIX = re.compile(r"-seed\d+$")  # a sweep trial's name ends with its seed
 
 
 def point(controller, vehicle, power) -> dict:
@@ -98,6 +102,33 @@ def policy_label(spec: str) -> str:
 def beyond(policy: dict, pid: dict) -> bool:
     """The policy draws no more power than ``pid`` and beats it in all five metrics."""
     return policy["power"] <= pid["power"] and all(policy[k] < pid[k] for k in FIVE)
+
+
+def seed_means(policies: dict) -> dict:
+    """One more row for each group of two or more policies whose names differ only in
+    their trial's seed (``GROUP-seedN``): ``GROUP, mean of N seeds``, each metric the
+    mean of the seeds' values, settled the fewest any seed settled. A claim that a recipe
+    is beyond the front holds on this row or not at all."""
+    groups: dict[str, list[dict]] = {}
+    for name, r in policies.items():
+        match = SEED_SUFFIX.search(name)
+        if match:
+            groups.setdefault(name[:match.start()], []).append(r)
+    means = {}
+    for group, rows in groups.items():
+        if len(rows) > 1:
+            mean = {k: sum(r[k] for r in rows) / len(rows) for k in ("power", "rmse", *FIVE)}
+            means[f"{group}, mean of {len(rows)} seeds"] = {
+                **mean, "settled": min(r["settled"] for r in rows)}
+    return means
+
+
+def narrowest_margin(policy: dict, pids_beaten: dict) -> str:
+    """The smallest lead ``policy`` has in any of the five metrics over any PID it is
+    beyond, in words: how close "beyond" is."""
+    margin, key, name = min((pid[k] - policy[k], k, n) for n, pid in pids_beaten.items()
+                            for k in FIVE)
+    return f"{FIVE_NAMES[key]} by {margin:.4f} (against {name})"
 
 
 def main(argv=None) -> int:
@@ -168,6 +199,7 @@ def main(argv=None) -> int:
                 print(f"front: {name}{' (least squares)' if group == 'twins' else ''}: "
                       f"{row['power']:.1f} W", flush=True)
         family, allocated, twins, outside, policies = rows.values()
+        policies.update(seed_means(policies))
         out = Path(args.out)
         out.mkdir(parents=True, exist_ok=True)
         stem = "front" if least_squares else "front_min_power"
@@ -260,9 +292,12 @@ def report(family: dict, policies: dict, allocated: dict | None = None,
                          f"min-power draws {100 * (1 - r['power'] / t['power']):.1f} % less; "
                          f"largest metric change {max(abs(r[k] - t[k]) for k in FIVE):.4f}.")
         if outside and name in policies:
-            won = [n for n, f in outside.items() if beyond(r, f)]
+            won_outside = [n for n, f in outside.items() if beyond(r, f)]
             lines.append(f"  Against the {pids(len(outside))} outside the family: beyond "
-                         f"{', '.join(won) if won else 'none'}.")
+                         f"{', '.join(won_outside) if won_outside else 'none'}.")
+        if won:
+            lines.append(f"  Narrowest margin: "
+                         f"{narrowest_margin(r, {n: family[n] for n in won})}.")
     return "\n".join(lines) + "\n"
 
 
