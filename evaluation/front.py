@@ -308,7 +308,11 @@ def figure(family: dict, policies: dict, path: Path,
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
+    # The legend goes below both plots: policy rows are named by their sweep and trial,
+    # and inside an axes that many long names would squeeze the plot to a sliver.
+    legend_rows = 2 + (len(policies) + 1) // 2
+    legend_height = 0.22 * legend_rows  # inches
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.5 + legend_height))
     for ax, key, label in ((axes[0], "rmse", "‖e_p‖ RMSE (m)"),
                            (axes[1], "settling_time_s", "t_s (s)")):
         for gains, marker in (("tuned", "o-"), ("attitude-stiff", "s-")):
@@ -324,9 +328,10 @@ def figure(family: dict, policies: dict, path: Path,
         ax.set_xlabel(label)
         ax.set_ylabel("mean power (W)")
         ax.grid(alpha=0.3)
-    axes[0].legend(fontsize=8)
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=2, fontsize=7, frameon=False)
     fig.suptitle("Power against accuracy on the 729 grid: the PID family and the policies")
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, legend_height / (4.5 + legend_height), 1, 1))
     fig.savefig(path, dpi=100)
     plt.close(fig)
 

@@ -97,3 +97,17 @@ def test_seeds_of_one_recipe_get_a_mean_row_judged_like_a_policy():
     text = report(family, means, family_allocation="min-power")
     assert "- sw/r, mean of 3 seeds is beyond 1 of the 1 PIDs" in text
     assert "  Narrowest margin: t_s by 0.0050 (against PID tuned ×0.8, min-power)." in text
+
+
+def test_the_figure_keeps_its_legend_below_the_plots_however_many_policies(tmp_path):
+    from matplotlib.image import imread
+
+    from evaluation.front import figure
+
+    family = {f"PID tuned ×{s}, min-power": row(100.0 * s, 1.0 / s) for s in (0.5, 1.0)}
+    few, many = tmp_path / "few.png", tmp_path / "many.png"
+    figure(family, {"a-seed1": row(90.0, 1.2)}, few, "min-power")
+    figure(family, {f"sweep/a-long-trial-name-seed{i}": row(90.0 + i, 1.2) for i in range(9)},
+           many, "min-power")
+    assert imread(few).shape[1] == imread(many).shape[1]  # as wide
+    assert imread(many).shape[0] > imread(few).shape[0]  # taller: room for the legend
