@@ -24,6 +24,10 @@ so that the watts the allocator saves are not credited to what it learned.
 gains file at its ν_max scale, flown with the family's allocation, judged against the
 family like a policy; and every policy is judged against them too, so that a policy on
 such a PID's flight is not credited with what its base does alone.
+
+Policies of one sweep recipe (trial names ``GROUP-seedN``) also get a row of their mean
+over seeds (``seed_means``), judged like a policy, and every "beyond" names its
+narrowest margin: a claim about a recipe holds on its mean or not at all.
 """
 
 from __future__ import annotations
