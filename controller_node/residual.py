@@ -43,16 +43,28 @@ the squared error a faster run saves is largest far from the goal, so the trade 
 eq. 5 favours running fast when far and slower on the last metres, and the family's
 outer loop cruises at one ν_max whatever the distance.
 
+``twist-gain``: the correction scales the whole command of the PID's outer loop, gains
+and limit together:
+
+    ν_d = 2^(κ · a_π) ⊙ ν_d,PID = sat(K e_η + K_i ∫e_η dt, K_ν ν_max),   K = 2^(κ a_π) ⊙ Kp_o,
+
+(K_i and K_ν likewise), and the inner loop and allocation fly ν_d; the policy observes
+ν_d,PID / ν_max. Where the base's command saturates this is the twist-limit space; where
+it does not (the last metre or so, where the P term is below ν_max) the policy may run
+the approach faster or slower than the base's Kp_o, which the twist-limit space cannot:
+there no limit binds. The base's integrator runs as the base's own loop.
+
 In each space the policy observes the task's observation
 (:func:`controller_node.task.observation`) followed by its base's entries, the task's
 previous action is the a that was flown, and at a_π = 0 the controller is the PID
 itself, gains, integrators and anti-windup included, so learning starts from the
 PID's accuracy and robustness instead of from a clone of it.
 
-In the wrench, twist and twist-limit spaces ``dofs`` may name the degrees of freedom the
-correction acts on (Fossen's surge, sway, heave, roll, pitch, yaw; default all six): the
-others' outputs are ignored, a_π ⊙ m with m the 0/1 mask, so that those DOFs fly the
-PID's own command whatever the policy outputs (the policy keeps 6 outputs, one per DOF).
+In the wrench and twist spaces (twist, twist-limit, twist-gain) ``dofs`` may name the
+degrees of freedom the correction acts on (Fossen's surge, sway, heave, roll, pitch, yaw;
+default all six): the others' outputs are ignored, a_π ⊙ m with m the 0/1 mask, so that
+those DOFs fly the PID's own command whatever the policy outputs (the policy keeps 6
+outputs, one per DOF).
 
 ``fade_radius`` r (m, default 0: off) fades the correction out near the goal, in every
 space: κ above becomes
@@ -64,7 +76,7 @@ hold is the PID's own (its integrators hold the vehicle's bias at almost no powe
 the transit, where the watts and the RMSE are spent, stays the policy's to shape.
 
 A residual policy records its base PID (the gains, ν_max scale applied), κ, for the
-wrench, twist and twist-limit spaces the space and allocation, and its dofs and fade
+wrench and twist spaces the space and allocation, and its dofs and fade
 radius where they are set, in its metadata (:meth:`ResidualSpec.to_dict`), so that the
 vehicle runtime rebuilds the same controller from the policy file alone.
 """
@@ -83,14 +95,14 @@ from controller_node.allocation import ALLOCATIONS, check_allocation
 from controller_node.pid import CascadedPID, PIDGains, gains_from_dict
 
 MAX_SCALE = 2.0  # κ: beyond 2 the residual alone spans the whole command range twice
-SPACES = ("pwm", "wrench", "twist", "twist-limit")
+SPACES = ("pwm", "wrench", "twist", "twist-limit", "twist-gain")
 DOF = 6
 DOF_NAMES = ("surge", "sway", "heave", "roll", "pitch", "yaw")  # Fossen 2021, Table 2.1
 
 
 def policy_action_dim(space: str) -> int:
     """Entries of a residual policy's output a_π in ``space``: one per thruster (``pwm``),
-    or one per DOF (``wrench``, ``twist``, ``twist-limit``)."""
+    or one per DOF (the others)."""
     return task.ACT_DIM if space == "pwm" else DOF
 
 
@@ -122,7 +134,7 @@ class ResidualSpec:
         object.__setattr__(self, "dofs", check_dofs(self.dofs, self.space))
         if self.space == "pwm" and self.allocation != "least-squares":
             raise ConfigError(f"residual allocation '{self.allocation}' needs space "
-                              f"'wrench', 'twist' or 'twist-limit': a PWM residual "
+                              f"{_one_of(SPACES[1:])}: a PWM residual "
                               f"corrects the thrusters' commands after the allocation")
 
     @property
@@ -192,7 +204,7 @@ class ResidualSpec:
 
 def check_dofs(dofs, space: str) -> tuple[str, ...]:
     """``dofs`` as a tuple in :data:`DOF_NAMES` order if it names one or more of them,
-    each once, and ``space`` is wrench, twist or twist-limit where it is not all six; else
+    each once, and ``space`` is not ``pwm`` where it is not all six; else
     a ConfigError that says what to write."""
     if isinstance(dofs, str) or not isinstance(dofs, (list, tuple)) or not dofs \
             or len(set(dofs)) != len(dofs) or not set(dofs) <= set(DOF_NAMES):
@@ -201,8 +213,14 @@ def check_dofs(dofs, space: str) -> tuple[str, ...]:
     ordered = tuple(n for n in DOF_NAMES if n in dofs)
     if ordered != DOF_NAMES and space == "pwm":
         raise ConfigError(f"residual dofs {list(dofs)}: a PWM residual corrects every "
-                          f"thruster; dofs needs space 'wrench', 'twist' or 'twist-limit'")
+                          f"thruster; dofs needs space {_one_of(SPACES[1:])}")
     return ordered
+
+
+def _one_of(names) -> str:
+    """'a', 'b' or 'c'."""
+    quoted = [f"'{n}'" for n in names]
+    return ", ".join(quoted[:-1]) + " or " + quoted[-1]
 
 
 def applied_action(base_action: np.ndarray, residual: np.ndarray, scale: float) -> np.ndarray:
@@ -293,6 +311,8 @@ class ResidualBase:
             nu_d = self.pid.twist_command(position, quaternion, self.nu, goal_position,
                                           goal_quaternion,
                                           self.twist_limit * 2.0 ** (scale * residual))
+        elif self.spec.space == "twist-gain":
+            nu_d = np.asarray(base) * self.twist_limit * 2.0 ** (scale * residual)
         else:
             nu_d = (np.asarray(base) + scale * residual) * self.twist_limit
         tau = self.pid.wrench_for_twist(self.nu, nu_d)
@@ -300,8 +320,8 @@ class ResidualBase:
 
     def demonstrated(self, pid: CascadedPID | None) -> np.ndarray | None:
         """What a PID demonstrator's last step gives :meth:`label` in this space: its
-        body wrench (``wrench``), its commanded twist (``twist``), its ν_max per row
-        (``twist-limit``); None for ``pwm``, or without a PID."""
+        body wrench (``wrench``), its commanded twist (``twist``, ``twist-gain``), its
+        ν_max per row (``twist-limit``); None for ``pwm``, or without a PID."""
         if pid is None or self.spec.space == "pwm":
             return None
         if self.spec.space == "twist-limit":
@@ -314,8 +334,10 @@ class ResidualBase:
         ``base``: from its thrusters' ``action`` (PWM space), or from the body wrench it
         allocated (wrench space), the twist its outer loop commanded (twist space) or
         its ν_max (twist-limit space: the a_π with 2^(κ a_π) = its ν_max / the base's),
-        ``command``, which those spaces need (:meth:`demonstrated`). Where the
-        correction has faded out entirely (at the goal) the label is 0."""
+        ``command``, which those spaces need (:meth:`demonstrated`); in the twist-gain
+        space the a_π with 2^(κ a_π) = its ν_d / the base's, 0 in a DOF where the two
+        differ in sign or either is 0 (no factor flies it). Where the correction has
+        faded out entirely (at the goal) the label is 0."""
         # κ_eff = 0 flies no correction at all: divide by a floor there, then label 0
         scale = self.spec.scale * np.maximum(self.fade, 1e-9)
         acting = self.fade > 0
@@ -327,6 +349,12 @@ class ResidualBase:
         if self.spec.space == "twist-limit":
             return residual_label(np.log2(np.asarray(command) / self.twist_limit), 0.0,
                                   scale) * self.dof_mask * acting
+        if self.spec.space == "twist-gain":
+            # both as shares of ν_max, as the base was observed: its own flights give 1 exactly
+            share, base = np.asarray(command, dtype=float) / self.twist_limit, np.asarray(base)
+            same_sign = share * base > 0
+            ratio = np.where(same_sign, share / np.where(same_sign, base, 1.0), 1.0)
+            return residual_label(np.log2(ratio), 0.0, scale) * self.dof_mask * acting
         limit = self.wrench_limit if self.spec.space == "wrench" else self.twist_limit
         return residual_label(np.asarray(command) / limit, base, scale) \
             * self.dof_mask * acting

@@ -96,7 +96,8 @@ class EnvConfig:
     #: a = clip(a_PID + κ a_π, −1, 1), observing a_PID; ``wrench``: the PID's wrench
     #: + κ a_π ⊙ τ_max, flown by allocation A (default least-squares), observing
     #: τ_PID / τ_max; ``twist``: the PID's commanded twist + κ a_π ⊙ ν_max, flown by
-    #: its inner loop and allocation A, observing ν_d,PID / ν_max; each after the
+    #: its inner loop and allocation A, observing ν_d,PID / ν_max; ``twist-limit`` and
+    #: ``twist-gain``: the same with ν_max or the whole command × 2^(κ a_π); each after the
     #: ``observation``'s entries. ``dofs: [surge, sway, ...]`` (wrench and twist
     #: spaces): the DOFs the correction acts on, the others fly the PID's command;
     #: ``fade_radius: r`` (m): κ fades linearly to 0 within r of the goal position
@@ -183,8 +184,7 @@ class EnvConfig:
                     "allocation: A, dofs: [D, ...], fade_radius: r]}: a PID gains file "
                     f"relative to the repository, 0 < κ <= {MAX_SCALE}, s > 0, S one of "
                     f"{list(SPACES)}, A one of {list(ALLOCATIONS)} (least-squares for space "
-                    f"pwm), each D one of {list(DOF_NAMES)} (space wrench, twist or "
-                    f"twist-limit), r >= 0 m")
+                    f"pwm), each D one of {list(DOF_NAMES)} (a space other than pwm), r >= 0 m")
         if not (isinstance(r, dict) and {"gains", "scale"} <= set(r)
                 and set(r) <= {"gains", "scale", "twist_limit_scale", "space", "allocation",
                                "dofs", "fade_radius"}):
@@ -362,7 +362,7 @@ class AUVBatch:
     def expert_label(self, action: np.ndarray, command: np.ndarray | None = None) -> np.ndarray:
         """A demonstrator's command ``action`` (N, 8) as the policy's output: itself, or
         for a residual policy the residual that flies it on top of this step's base PID
-        (a wrench, twist or twist-limit residual's from the demonstrator's body wrench,
+        (a wrench or twist-space residual's from the demonstrator's body wrench,
         commanded twist or ν_max, ``command`` (N, 6), ``ResidualBase.demonstrated``)."""
         if self.base is None:
             return action

@@ -23,6 +23,7 @@ GAINS = "learning/config/pid_demo_hp_robust.yaml"
 WRENCH = {"space": "wrench", "allocation": "min-power"}
 TWIST = {"space": "twist", "allocation": "min-power"}
 TWIST_LIMIT = {"space": "twist-limit", "allocation": "min-power"}
+TWIST_GAIN = {"space": "twist-gain", "allocation": "min-power"}
 
 
 def residual_env(n: int, scale: float = 0.5, twist: float = 1.0, seed: int = 3,
@@ -130,10 +131,11 @@ def test_a_wrench_residual_flies_the_clipped_wrench_by_its_allocation():
         batch.expert_label(np.zeros((3, 8)))
 
 
-@pytest.mark.parametrize("space", [TWIST, TWIST_LIMIT], ids=["twist", "twist-limit"])
+@pytest.mark.parametrize("space", [TWIST, TWIST_LIMIT, TWIST_GAIN],
+                         ids=["twist", "twist-limit", "twist-gain"])
 def test_a_zero_twist_residual_flies_the_min_power_pid_through_resets_and_labels_zero(space):
-    """Spaces twist and twist-limit: at a_π = 0 the thrusters fly the base PID (ν_max × 0.7,
-    min-power), also in rows that restart while the others fly on; the policy observes
+    """Spaces twist, twist-limit and twist-gain: at a_π = 0 the thrusters fly the base PID
+    (ν_max × 0.7, min-power), also in rows that restart while the others fly on; the policy observes
     ν_d,PID / ν_max, and that PID's own flights label a_π = 0 exactly."""
     batch = residual_env(4, twist=0.7, **space)
     batch.reset_indices(np.arange(4))
@@ -225,8 +227,47 @@ def test_a_twist_limit_residual_scales_each_dofs_limit_by_a_power_of_two():
     np.testing.assert_allclose(label, 0.5, atol=1e-12)
 
 
-@pytest.mark.parametrize("space", [WRENCH, TWIST, TWIST_LIMIT],
-                         ids=["wrench", "twist", "twist-limit"])
+def test_a_twist_gain_residual_scales_the_whole_command_by_a_power_of_two():
+    """ν_d = 2^(κ a_π) ⊙ ν_d,PID, also where the base's command is below its limit (the
+    twist-limit space changes nothing there), tracked by the PID's inner loop, the outer
+    integrator the base's own; a demonstrator commanding twice the base's twist labels
+    a_π = 1 / κ clipped to 1, 2^(1/4) times it 0.5, the opposite sign 0."""
+    from controller_node.pid import CascadedPID
+
+    batch = residual_env(3, scale=0.5, twist=0.7, **TWIST_GAIN)
+    batch.reset_indices(np.arange(3))
+    gains = load_gains(GAINS).with_twist_limit(0.7)
+    pid = CascadedPID(batch.vehicle, gains, allocation="min-power")
+    pid.reset(3)
+    residual = np.array([[1.0] * 6, [-1.0] * 6, [0.3, -0.2, 0.1, 0.0, 0.05, -0.1]])
+    unsaturated = False
+    for _ in range(30):
+        s = batch.state
+        nu_d = pid.twist_command(s.position, s.quaternion, s.nu, batch.goal,
+                                 task.GOAL_QUATERNION)
+        np.testing.assert_allclose(batch.base_action, nu_d / gains.outer.output_limit,
+                                   atol=1e-12)
+        unsaturated |= bool(np.any((np.abs(nu_d) < 0.5 * gains.outer.output_limit)
+                                   & (np.abs(nu_d) > 1e-3)))
+        commanded = nu_d * 2.0 ** (0.5 * residual)
+        expected = pid.allocator.pwm(pid.wrench_for_twist(s.nu, commanded))
+        batch.step(residual)
+        np.testing.assert_allclose(task.action_to_pwm(batch.prev_action), expected, atol=1e-9)
+    assert unsaturated  # the factor acted below the limit too
+    s = batch.state  # the next step's base, observed: the base's own integrator advanced
+    base_nu_d = pid.twist_command(s.position, s.quaternion, s.nu, batch.goal,
+                                  task.GOAL_QUATERNION)
+    np.testing.assert_allclose(batch.base.pid.int_outer, pid.int_outer, atol=1e-12)
+    nonzero = np.abs(base_nu_d) > 1e-9
+    assert nonzero.sum() > 6
+    for factor, expected in ((2.0, 1.0), (2 ** 0.25, 0.5), (-1.0, 0.0)):
+        label = batch.expert_label(np.zeros((3, 8)), factor * base_nu_d)
+        np.testing.assert_allclose(label[nonzero], expected, atol=1e-12)
+        np.testing.assert_array_equal(label[~nonzero], 0.0)
+
+
+@pytest.mark.parametrize("space", [WRENCH, TWIST, TWIST_LIMIT, TWIST_GAIN],
+                         ids=["wrench", "twist", "twist-limit", "twist-gain"])
 def test_a_residual_on_some_dofs_ignores_the_others_outputs(space):
     """dofs [surge, sway]: the policy's heave..yaw outputs change nothing (those DOFs fly
     the PID's command), its surge output does; a demonstrator's label is 0 outside them."""
@@ -243,7 +284,10 @@ def test_a_residual_on_some_dofs_ignores_the_others_outputs(space):
     assert batch.config.residual_spec().dofs == ("surge", "sway")
     np.testing.assert_array_equal(masked, fly([0.4, -0.3, 0.0, 0.0, 0.0, 0.0])[1])
     assert np.abs(masked - fly([0.0, -0.3, 0.0, 0.0, 0.0, 0.0])[1]).max() > 1.0
-    label = batch.expert_label(np.zeros((2, 8)), batch.base_action * 0.0 + 0.9)
+    command = batch.base_action * 0.0 + 0.9
+    if space is TWIST_GAIN:  # a factor on the base's own command: 1.5 times it
+        command = 1.5 * batch.base_action * batch.base.twist_limit
+    label = batch.expert_label(np.zeros((2, 8)), command)
     np.testing.assert_array_equal(label[:, 2:], 0.0)
     assert np.all(label[:, :2] != 0.0)
 
@@ -260,11 +304,12 @@ def test_a_residuals_dofs_travel_in_its_record_and_bad_ones_say_what_to_write():
     for bad in (["surge", "surge"], [], "surge", ["forward"]):
         with pytest.raises(ConfigError, match=r"p\.safetensors.*residual\.dofs"):
             ResidualSpec.from_dict({**record, "dofs": bad}, "p.safetensors")
-    with pytest.raises(ConfigError, match="needs space 'wrench', 'twist' or 'twist-limit'"):
+    with pytest.raises(ConfigError, match="needs space 'wrench', 'twist', .* or 'twist-gain'"):
         ResidualSpec(spec.gains, 0.5, "pwm", dofs=("surge",))
 
 
-@pytest.mark.parametrize("space", [{}, TWIST, TWIST_LIMIT], ids=["pwm", "twist", "twist-limit"])
+@pytest.mark.parametrize("space", [{}, TWIST, TWIST_LIMIT, TWIST_GAIN],
+                         ids=["pwm", "twist", "twist-limit", "twist-gain"])
 def test_a_faded_residual_flies_the_pid_at_the_goal_and_full_kappa_beyond_its_radius(space):
     """fade_radius r: κ_eff = κ min(1, d / r). At the goal the correction flies nothing
     and the label is 0; beyond r it is the unfaded residual's; at r/2 it is κ / 2's."""
@@ -291,7 +336,8 @@ def test_a_faded_residual_flies_the_pid_at_the_goal_and_full_kappa_beyond_its_ra
     batch, base, at_goal = applied(2.0, 0.5, np.zeros(3))
     np.testing.assert_allclose(at_goal, batch.base.applied(base, 0.0 * residual[None, :]),
                                atol=1e-3)
-    if space.get("space") != "twist-limit":  # at the goal no limit binds, faded or not
+    # at the goal no limit binds and the base commands ~0, faded or not
+    if space.get("space") not in ("twist-limit", "twist-gain"):
         assert np.abs(at_goal - applied(0.0, 0.5, np.zeros(3))[2]).max() > 0.05
     command = None if not space else np.full((1, 6), 0.3)
     np.testing.assert_array_equal(batch.base.label(np.full((1, 8), 0.3), base, command), 0.0)
@@ -319,9 +365,10 @@ def test_a_residuals_fade_radius_travels_in_its_record_and_a_bad_one_names_its_k
 
 @pytest.mark.parametrize("space", [{}, WRENCH, TWIST, {**TWIST, "dofs": ["surge", "heave"]},
                                    {**TWIST, "dofs": ["surge", "sway"], "fade_radius": 1.5},
-                                   {**TWIST_LIMIT, "fade_radius": 0.25}],
+                                   {**TWIST_LIMIT, "fade_radius": 0.25},
+                                   {**TWIST_GAIN, "fade_radius": 0.25}],
                          ids=["pwm", "wrench", "twist", "twist-surge-heave", "twist-faded",
-                              "twist-limit"])
+                              "twist-limit", "twist-gain"])
 def test_the_runtime_controller_flies_a_residual_policy_as_the_env_does(space):
     """PolicyController rebuilds the base PID from the policy's record and takes the env's
     observations step for step; the PWM is the env's applied action."""
@@ -383,8 +430,8 @@ def test_a_residual_policy_file_carries_its_base_pid_and_refuses_a_broken_record
                              "bad.safetensors"))
 
 
-@pytest.mark.parametrize("space", [{}, WRENCH, TWIST, TWIST_LIMIT],
-                         ids=["pwm", "wrench", "twist", "twist-limit"])
+@pytest.mark.parametrize("space", [{}, WRENCH, TWIST, TWIST_LIMIT, TWIST_GAIN],
+                         ids=["pwm", "wrench", "twist", "twist-limit", "twist-gain"])
 def test_a_residual_training_run_exports_a_policy_the_runtime_flies(tmp_path, space):
     """A seconds-long residual run seeded with its PID's flights: its export and its
     snapshots record the base PID, and the runtime flies the trained actor's a_π on top
