@@ -148,17 +148,18 @@ class CascadedPID:
         return u, integ
 
     def twist_command(self, position, quaternion, nu, goal_position, goal_quaternion,
-                      twist_limit=None) -> np.ndarray:
+                      twist_limit=None, advance: bool = True) -> np.ndarray:
         """The outer loop alone: ν_d = sat(Kp_o e_η + Ki_o ∫e_η dt − Kd_o ν, ν_max) (N, 6)
         (Boré et al., eqs. 1-3), with ``twist_limit`` (N, 6) as each row's ν_max if
-        given; advances its integrator."""
+        given; advances its integrator, unless ``advance`` is False (the command this
+        step would give, its integrator and last command untouched)."""
         nu = np.asarray(nu, dtype=float)
         if self.int_outer.shape[0] != nu.shape[0]:
             self.reset(nu.shape[0])
         e_eta = self.pose_error_body(position, quaternion, goal_position, goal_quaternion)
-        nu_d, self.int_outer = self._loop(self.gains.outer, e_eta, self.int_outer, nu,
-                                          twist_limit)
-        self.last_nu_d = nu_d
+        nu_d, integral = self._loop(self.gains.outer, e_eta, self.int_outer, nu, twist_limit)
+        if advance:
+            self.int_outer, self.last_nu_d = integral, nu_d
         return nu_d
 
     def wrench_for_twist(self, nu, nu_d) -> np.ndarray:

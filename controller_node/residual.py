@@ -267,12 +267,9 @@ class ResidualBase:
         if self.spec.space == "wrench":
             tau = pid.wrench(position, quaternion, nu, goal_position, goal_quaternion)
             return tau / self.wrench_limit
-        if self.spec.space == "twist-limit":  # observed only: applied() advances ∫e_η
-            integral = pid.int_outer.copy()
-            nu_d = pid.twist_command(position, quaternion, nu, goal_position, goal_quaternion)
-            pid.int_outer = integral
-            return nu_d / self.twist_limit
-        nu_d = pid.twist_command(position, quaternion, nu, goal_position, goal_quaternion)
+        # twist-limit: observed only, applied() advances ∫e_η at the limit it flies
+        nu_d = pid.twist_command(position, quaternion, nu, goal_position, goal_quaternion,
+                                 advance=self.spec.space != "twist-limit")
         return nu_d / self.twist_limit
 
     @staticmethod

@@ -117,6 +117,23 @@ def test_pid_pushes_towards_the_goal_and_is_saturated(mola):
     assert np.all(np.abs(tau) <= pid.gains.inner.output_limit + 1e-12)
 
 
+def test_a_twist_command_that_does_not_advance_leaves_the_pid_as_it_was(mola):
+    """advance=False: the command the step would give, the integrator and last command
+    untouched, so the next advancing step is the one it would have been."""
+    pid = CascadedPID(mola, load_gains(START_GAINS))
+    pid.reset(2)
+    p, q = np.array([[-1.0, 0.5, 4.0], [0.3, -0.2, 3.5]]), np.tile(euler_to_quat(0, 0, 0.2), (2, 1))
+    nu, goal = np.full((2, 6), 0.05), (np.array([0, 0, 4.0]), np.array([1.0, 0, 0, 0]))
+    for _ in range(3):
+        pid.twist_command(p, q, nu, *goal)
+    integral, last = pid.int_outer.copy(), pid.last_nu_d.copy()
+    peek = pid.twist_command(p, q, nu, *goal, advance=False)
+    np.testing.assert_array_equal(pid.int_outer, integral)
+    np.testing.assert_array_equal(pid.last_nu_d, last)
+    np.testing.assert_array_equal(pid.twist_command(p, q, nu, *goal), peek)
+    assert np.any(pid.int_outer != integral)
+
+
 def test_gains_file_errors_name_the_key(tmp_path):
     from auvstack.errors import ConfigError
 

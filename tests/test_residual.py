@@ -163,17 +163,25 @@ def test_a_zero_twist_residual_flies_the_min_power_pid_through_resets_and_labels
         batch.expert_label(np.zeros((4, 8)))
 
 
-def test_a_twist_residual_flies_the_corrected_twist_through_the_pids_inner_loop():
-    """ν_d = ν_d,PID + κ a_π ⊙ ν_max, tracked by the PID's own inner loop (its integrator
-    running on the corrected command) and allocated by min-power, step after step."""
+def min_power_base(space: dict):
+    """A 3-env residual batch in ``space`` on the ν_max × 0.7 base (κ = 0.5), a separate
+    min-power PID with the same gains to check it against, and three residuals to fly:
+    all +1, all −1, mixed."""
     from controller_node.pid import CascadedPID
 
-    batch = residual_env(3, scale=0.5, twist=0.7, **TWIST)
+    batch = residual_env(3, scale=0.5, twist=0.7, **space)
     batch.reset_indices(np.arange(3))
     gains = load_gains(GAINS).with_twist_limit(0.7)
     pid = CascadedPID(batch.vehicle, gains, allocation="min-power")
     pid.reset(3)
     residual = np.array([[1.0] * 6, [-1.0] * 6, [0.3, -0.2, 0.1, 0.0, 0.05, -0.1]])
+    return batch, gains, pid, residual
+
+
+def test_a_twist_residual_flies_the_corrected_twist_through_the_pids_inner_loop():
+    """ν_d = ν_d,PID + κ a_π ⊙ ν_max, tracked by the PID's own inner loop (its integrator
+    running on the corrected command) and allocated by min-power, step after step."""
+    batch, gains, pid, residual = min_power_base(TWIST)
     for _ in range(30):
         s = batch.state
         nu_d = pid.twist_command(s.position, s.quaternion, s.nu, batch.goal,
@@ -195,21 +203,12 @@ def test_a_twist_limit_residual_scales_each_dofs_limit_by_a_power_of_two():
     integrator advanced once per step, by the flown loop), its inner loop tracks the
     result, min-power allocates it; a demonstrator at twice the base's ν_max labels
     a_π = 1 / κ, clipped to 1."""
-    from controller_node.pid import CascadedPID
-
-    batch = residual_env(3, scale=0.5, twist=0.7, **TWIST_LIMIT)
-    batch.reset_indices(np.arange(3))
-    gains = load_gains(GAINS).with_twist_limit(0.7)
-    pid = CascadedPID(batch.vehicle, gains, allocation="min-power")
-    pid.reset(3)
-    residual = np.array([[1.0] * 6, [-1.0] * 6, [0.3, -0.2, 0.1, 0.0, 0.05, -0.1]])
+    batch, gains, pid, residual = min_power_base(TWIST_LIMIT)
     limit = gains.outer.output_limit * 2.0 ** (0.5 * residual)
     for _ in range(30):
         s = batch.state
-        observed = CascadedPID(batch.vehicle, gains)
-        observed.int_outer = pid.int_outer.copy()
-        nu_d = observed.twist_command(s.position, s.quaternion, s.nu, batch.goal,
-                                      task.GOAL_QUATERNION)
+        nu_d = pid.twist_command(s.position, s.quaternion, s.nu, batch.goal,
+                                 task.GOAL_QUATERNION, advance=False)
         np.testing.assert_allclose(batch.base_action, nu_d / gains.outer.output_limit,
                                    atol=1e-12)
         commanded = pid.twist_command(s.position, s.quaternion, s.nu, batch.goal,
@@ -232,14 +231,7 @@ def test_a_twist_gain_residual_scales_the_whole_command_by_a_power_of_two():
     twist-limit space changes nothing there), tracked by the PID's inner loop, the outer
     integrator the base's own; a demonstrator commanding twice the base's twist labels
     a_π = 1 / κ clipped to 1, 2^(1/4) times it 0.5, the opposite sign 0."""
-    from controller_node.pid import CascadedPID
-
-    batch = residual_env(3, scale=0.5, twist=0.7, **TWIST_GAIN)
-    batch.reset_indices(np.arange(3))
-    gains = load_gains(GAINS).with_twist_limit(0.7)
-    pid = CascadedPID(batch.vehicle, gains, allocation="min-power")
-    pid.reset(3)
-    residual = np.array([[1.0] * 6, [-1.0] * 6, [0.3, -0.2, 0.1, 0.0, 0.05, -0.1]])
+    batch, gains, pid, residual = min_power_base(TWIST_GAIN)
     unsaturated = False
     for _ in range(30):
         s = batch.state
