@@ -1,4 +1,4 @@
-"""evaluation/analysis/learned_limit.py: the speed-limit factors a twist-limit policy flies."""
+"""evaluation/analysis/learned_limit.py: the factors a twist-limit or twist-gain policy flies."""
 
 import json
 
@@ -28,9 +28,10 @@ def policy_file(tmp_path, space: str) -> str:
     return str(path)
 
 
-def test_the_factors_are_powers_of_two_within_kappa_and_one_at_the_goal(tmp_path):
+@pytest.mark.parametrize("space", ["twist-limit", "twist-gain"])
+def test_the_factors_are_powers_of_two_within_kappa_and_one_at_the_goal(tmp_path, space):
     starts = learned_limit.STARTS[[0, 2]]  # 5 m off; at the goal, rolled
-    distance, factor = learned_limit.limit_factors(policy_file(tmp_path, "twist-limit"),
+    distance, factor = learned_limit.limit_factors(policy_file(tmp_path, space),
                                                    starts, steps=30)
     assert distance.shape == (30, 2) and factor.shape == (30, 2, 6)
     np.testing.assert_allclose(distance[0], [5.0, 0.0], atol=1e-9)
@@ -41,5 +42,5 @@ def test_the_factors_are_powers_of_two_within_kappa_and_one_at_the_goal(tmp_path
 
 def test_a_policy_of_another_space_is_refused_naming_the_file(tmp_path):
     path = policy_file(tmp_path, "twist")
-    with pytest.raises(ConfigError, match="twist-limit space"):
+    with pytest.raises(ConfigError, match="twist-limit or twist-gain space"):
         learned_limit.limit_factors(path)

@@ -1,13 +1,15 @@
-"""What a twist-limit residual policy sets its PID's speed limits to along a flight.
+"""What a twist-limit or twist-gain residual policy scales its PID's speed by along a flight.
 
     python evaluation/analysis/learned_limit.py POLICY.safetensors [--every S]
 
 POLICY is a residual policy in the ``twist-limit`` space (:mod:`controller_node.residual`:
-ν_max,eff = ν_max ⊙ 2^(κ_eff a_π)). It flies four starts of the 729 grid, in-process and
-noise off (5 m short of the goal along surge; diagonal, 7.3 m off and 2 m below; level
-at the goal, rolled 90°; diagonal, pitched and yawed 90°), and prints, every ``--every``
-seconds (default 0.5), the distance to the goal and each DOF's factor 2^(κ_eff a_π):
-above 1 the policy lets that DOF run faster than its base PID, below 1 slower.
+ν_max,eff = ν_max ⊙ 2^(κ_eff a_π)) or the ``twist-gain`` space (ν_d = 2^(κ_eff a_π) ⊙
+ν_d,PID: the factor acts on the whole command, below the limit too). It flies four starts
+of the 729 grid, in-process and noise off (5 m short of the goal along surge; diagonal,
+7.3 m off and 2 m below; level at the goal, rolled 90°; diagonal, pitched and yawed
+90°), and prints, every ``--every`` seconds (default 0.5), the distance to the goal and
+each DOF's factor 2^(κ_eff a_π): above 1 the policy lets that DOF run faster than its
+base PID, below 1 slower.
 """
 
 from __future__ import annotations
@@ -30,25 +32,33 @@ STARTS = np.array([[-5.0, 0.0, 4.0, 0.0, 0.0, 0.0], [5.0, 5.0, 6.0, 0.0, 0.0, 0.
 STEPS = 200  # 10 s: past every start's settling
 
 
+FACTOR_SPACES = ("twist-limit", "twist-gain")  # the residual spaces whose a_π is a factor
+
+
 def limit_factors(spec: str, starts: np.ndarray = STARTS, steps: int = STEPS):
-    """(distance (steps, N), factor (steps, N, 6)) of the twist-limit policy ``spec`` flying
-    ``starts`` (rows x, y, z, roll, pitch, yaw) for ``steps`` control steps."""
+    """(distance (steps, N), factor (steps, N, 6)) of the twist-limit or twist-gain policy
+    ``spec`` flying ``starts`` (rows x, y, z, roll, pitch, yaw) for ``steps`` control
+    steps."""
     vehicle = load_vehicle("mola")
     controller = load_controller(spec, vehicle)
     base = getattr(controller, "base", None)
-    if base is None or base.spec.space != "twist-limit":
-        raise ConfigError("not a residual policy in the twist-limit space", source=spec)
+    if base is None or base.spec.space not in FACTOR_SPACES:
+        raise ConfigError(f"not a residual policy in the {' or '.join(FACTOR_SPACES)} space",
+                          source=spec)
     distance, factor = [], []
-    fly = base.applied
+    observe, fly = base.action, base.applied
 
-    def recorded(base_entries, residual):
-        position, _, goal_position, _ = base.pose
-        distance.append(np.linalg.norm(position - goal_position, axis=-1))
+    def observed(position, quaternion, nu, goal_position, goal_quaternion):
+        distance.append(np.linalg.norm(np.asarray(position, dtype=float).reshape(-1, 3)
+                                       - np.asarray(goal_position, dtype=float), axis=-1))
+        return observe(position, quaternion, nu, goal_position, goal_quaternion)
+
+    def flown(base_entries, residual):
         factor.append(2.0 ** (base.spec.scale * base.fade * np.clip(residual, -1.0, 1.0)
                               * base.dof_mask))
         return fly(base_entries, residual)
 
-    base.applied = recorded
+    base.action, base.applied = observed, flown
     rollout(controller, starts, vehicle, steps=steps)
     return np.array(distance), np.array(factor)
 
