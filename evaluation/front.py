@@ -109,15 +109,19 @@ def beyond(policy: dict, pid: dict) -> bool:
 
 
 def seed_means(policies: dict) -> dict:
-    """One more row for each group of two or more policies whose names differ only in
-    their trial's seed (``GROUP-seedN``): ``GROUP, mean of N seeds``, each metric the
-    mean of the seeds' values, settled the fewest any seed settled. A claim that a recipe
-    is beyond the front holds on this row or not at all."""
+    """One more row for each group of two or more policies whose trials differ only in
+    their seed (``SWEEP/GROUP-seedN``): ``GROUP, mean of N seeds``, each metric the mean
+    of the seeds' values, settled the fewest any seed settled. A recipe's seeds group
+    whichever sweep ran them, except a one-recipe sweep's (its trials are all
+    ``base-seedN``), which group within their sweep. A claim that a recipe is beyond the
+    front holds on this row or not at all."""
     groups: dict[str, list[dict]] = {}
     for name, r in policies.items():
         match = SEED_SUFFIX.search(name)
         if match:
-            groups.setdefault(name[:match.start()], []).append(r)
+            group = name[:match.start()]
+            sweep, _, recipe = group.rpartition("/")
+            groups.setdefault(recipe if sweep and recipe != "base" else group, []).append(r)
     means = {}
     for group, rows in groups.items():
         if len(rows) > 1:

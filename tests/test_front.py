@@ -80,22 +80,25 @@ def test_pids_outside_the_family_name_a_gains_file_and_a_scale():
 
 
 def test_seeds_of_one_recipe_get_a_mean_row_judged_like_a_policy():
-    """``GROUP-seedN`` rows of two or more seeds: a ``GROUP, mean of N seeds`` row with
-    each metric's mean, settled the fewest of any seed; the report names how narrowly it
-    is beyond a PID."""
+    """``SWEEP/GROUP-seedN`` rows of two or more seeds: a ``GROUP, mean of N seeds`` row
+    with each metric's mean, settled the fewest of any seed, whichever sweep ran each
+    seed (one-recipe sweeps' ``base`` trials group within their sweep); the report names
+    how narrowly it is beyond a PID."""
     from evaluation.front import seed_means
 
     family = {"PID tuned ×0.8, min-power": row(105.0, 0.45)}
     seeds = {"sw/r-seed1": row(100.0, 0.44), "sw/r-seed2": {**row(104.0, 0.43), "settled": 700,
                                                       "settling_time_s": 0.445},
-             "sw/r-seed3": row(107.0, 0.45), "alone-seed1": row(90.0, 0.4), "other": row(1, 1)}
+             "more/r-seed3": row(107.0, 0.45), "alone-seed1": row(90.0, 0.4), "other": row(1, 1),
+             "a/base-seed1": row(1, 1), "b/base-seed1": row(2, 1), "b/base-seed2": row(4, 1)}
     means = seed_means(seeds)
-    assert list(means) == ["sw/r, mean of 3 seeds"]
-    mean = means["sw/r, mean of 3 seeds"]
+    assert list(means) == ["r, mean of 3 seeds", "b/base, mean of 2 seeds"]
+    mean = means["r, mean of 3 seeds"]
     assert abs(mean["power"] - 311.0 / 3) < 1e-12 and mean["settled"] == 700
     assert abs(mean["rmse_z"] - 0.44) < 1e-12
-    text = report(family, means, family_allocation="min-power")
-    assert "- sw/r, mean of 3 seeds is beyond 1 of the 1 PIDs" in text
+    assert means["b/base, mean of 2 seeds"]["power"] == 3.0
+    text = report(family, {"r, mean of 3 seeds": mean}, family_allocation="min-power")
+    assert "- r, mean of 3 seeds is beyond 1 of the 1 PIDs" in text
     assert "  Narrowest margin: t_s by 0.0050 (against PID tuned ×0.8, min-power)." in text
 
 
