@@ -46,9 +46,10 @@ outer loop cruises at one ν_max whatever the distance.
 ``twist-gain``: the correction scales the whole command of the PID's outer loop, gains
 and limit together:
 
-    ν_d = 2^(κ · a_π) ⊙ ν_d,PID = sat(K e_η + K_i ∫e_η dt, K_ν ν_max),   K = 2^(κ a_π) ⊙ Kp_o,
+    ν_d = F ν_d,PID = sat(F (Kp_o e_η + Ki_o ∫e_η dt − Kd_o ν), F ν_max),
+    F = diag(2^(κ · a_π)),
 
-(K_i and K_ν likewise), and the inner loop and allocation fly ν_d; the policy observes
+and the inner loop and allocation fly ν_d; the policy observes
 ν_d,PID / ν_max. Where the base's command saturates this is the twist-limit space; where
 it does not (the last metre or so, where the P term is below ν_max) the policy may run
 the approach faster or slower than the base's Kp_o, which the twist-limit space cannot:
