@@ -178,20 +178,30 @@ def min_power_base(space: dict):
     return batch, gains, pid, residual
 
 
-def test_a_twist_residual_flies_the_corrected_twist_through_the_pids_inner_loop():
-    """ν_d = ν_d,PID + κ a_π ⊙ ν_max, tracked by the PID's own inner loop (its integrator
-    running on the corrected command) and allocated by min-power, step after step."""
-    batch, gains, pid, residual = min_power_base(TWIST)
-    for _ in range(30):
+def fly_against_pid(batch, gains, pid, residual, commanded, steps: int = 30) -> np.ndarray:
+    """Fly ``residual`` for ``steps``, checking each step that the batch observes ``pid``'s
+    outer loop and flies ``commanded(ν_d,PID)`` through its inner loop and allocation;
+    the base's commands ν_d,PID (steps, N, 6)."""
+    flown = []
+    for _ in range(steps):
         s = batch.state
         nu_d = pid.twist_command(s.position, s.quaternion, s.nu, batch.goal,
                                  task.GOAL_QUATERNION)
         np.testing.assert_allclose(batch.base_action, nu_d / gains.outer.output_limit,
                                    atol=1e-12)
-        commanded = nu_d + 0.5 * residual * gains.outer.output_limit
-        expected = pid.allocator.pwm(pid.wrench_for_twist(s.nu, commanded))
+        expected = pid.allocator.pwm(pid.wrench_for_twist(s.nu, commanded(nu_d)))
         batch.step(residual)
         np.testing.assert_allclose(task.action_to_pwm(batch.prev_action), expected, atol=1e-9)
+        flown.append(nu_d)
+    return np.array(flown)
+
+
+def test_a_twist_residual_flies_the_corrected_twist_through_the_pids_inner_loop():
+    """ν_d = ν_d,PID + κ a_π ⊙ ν_max, tracked by the PID's own inner loop (its integrator
+    running on the corrected command) and allocated by min-power, step after step."""
+    batch, gains, pid, residual = min_power_base(TWIST)
+    fly_against_pid(batch, gains, pid, residual,
+                    lambda nu_d: nu_d + 0.5 * residual * gains.outer.output_limit)
     assert np.any(np.abs(pid.int_inner) > 0)
     target = batch.base_action + 0.1
     np.testing.assert_allclose(batch.base_action + 0.5 * batch.expert_label(
@@ -232,20 +242,10 @@ def test_a_twist_gain_residual_scales_the_whole_command_by_a_power_of_two():
     integrator the base's own; a demonstrator commanding twice the base's twist labels
     a_π = 1 / κ clipped to 1, 2^(1/4) times it 0.5, the opposite sign 0."""
     batch, gains, pid, residual = min_power_base(TWIST_GAIN)
-    unsaturated = False
-    for _ in range(30):
-        s = batch.state
-        nu_d = pid.twist_command(s.position, s.quaternion, s.nu, batch.goal,
-                                 task.GOAL_QUATERNION)
-        np.testing.assert_allclose(batch.base_action, nu_d / gains.outer.output_limit,
-                                   atol=1e-12)
-        unsaturated |= bool(np.any((np.abs(nu_d) < 0.5 * gains.outer.output_limit)
-                                   & (np.abs(nu_d) > 1e-3)))
-        commanded = nu_d * 2.0 ** (0.5 * residual)
-        expected = pid.allocator.pwm(pid.wrench_for_twist(s.nu, commanded))
-        batch.step(residual)
-        np.testing.assert_allclose(task.action_to_pwm(batch.prev_action), expected, atol=1e-9)
-    assert unsaturated  # the factor acted below the limit too
+    flown = fly_against_pid(batch, gains, pid, residual,
+                            lambda nu_d: nu_d * 2.0 ** (0.5 * residual))
+    # the factor acted below the limit too
+    assert np.any((np.abs(flown) < 0.5 * gains.outer.output_limit) & (np.abs(flown) > 1e-3))
     s = batch.state  # the next step's base, observed: the base's own integrator advanced
     base_nu_d = pid.twist_command(s.position, s.quaternion, s.nu, batch.goal,
                                   task.GOAL_QUATERNION)
