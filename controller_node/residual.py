@@ -36,12 +36,14 @@ eqs. 1-3) is scaled by a power of two,
     ν_max,eff = ν_max ⊙ 2^(κ · a_π),    ν_d = sat(Kp_o e_η + Ki_o ∫e_η dt, ν_max,eff),
 
 and the inner loop and allocation fly ν_d; the policy observes ν_d,PID / ν_max, the
-command at the base's own limit. With κ = 1 each limit spans ν_max / 2 to 2 ν_max. A
-speed scheduled on the distance to go is what this space makes easy to learn: the drag
-power grows as the cube of the speed (Fossen 2021, eq. 6.63: quadratic damping) while
-the squared error a faster run saves is largest far from the goal, so the trade of
-eq. 5 favours running fast when far and slower on the last metres, and the family's
-outer loop cruises at one ν_max whatever the distance.
+command at the base's own limit. Where the base's gains grade their limit by the
+distance to go (``graded_limit``, :mod:`controller_node.pid`), ν_max here is the base's
+graded limit at the observed pose, so the policy scales the base's schedule. With κ = 1
+each limit spans ν_max / 2 to 2 ν_max. A speed scheduled on the distance to go is what
+this space makes easy to learn: the drag power grows as the cube of the speed (Fossen
+2021, eq. 6.63: quadratic damping) while the squared error a faster run saves is largest
+far from the goal, so the trade of eq. 5 favours running fast when far and slower on the
+last metres, and the family's outer loop cruises at one ν_max whatever the distance.
 
 ``twist-gain``: the correction scales the whole command of the PID's outer loop, gains
 and limit together:
@@ -93,12 +95,11 @@ from auvstack.errors import ConfigError
 from auvstack.vehicle import Vehicle
 from controller_node import task
 from controller_node.allocation import ALLOCATIONS, check_allocation
-from controller_node.pid import CascadedPID, PIDGains, gains_from_dict
+from controller_node.pid import DOF_NAMES, CascadedPID, PIDGains, gains_from_dict
 
 MAX_SCALE = 2.0  # κ: beyond 2 the residual alone spans the whole command range twice
 SPACES = ("pwm", "wrench", "twist", "twist-limit", "twist-gain")
-DOF = 6
-DOF_NAMES = ("surge", "sway", "heave", "roll", "pitch", "yaw")  # Fossen 2021, Table 2.1
+DOF = len(DOF_NAMES)
 
 
 def policy_action_dim(space: str) -> int:
@@ -259,6 +260,8 @@ class ResidualBase:
         # the twist-limit space's outer loop runs in applied() too, on the pose observed
         self.pose = (np.zeros((n, 3)), np.tile([1.0, 0.0, 0.0, 0.0], (n, 1)),
                      np.zeros((n, 3)), np.tile([1.0, 0.0, 0.0, 0.0], (n, 1)))
+        # the twist-limit space's base ν_max per row at the pose observed (graded or not)
+        self.base_limit = np.broadcast_to(self.twist_limit, (n, DOF)).copy()
 
     def _entries(self, pid: CascadedPID, position, quaternion, nu, goal_position,
                  goal_quaternion) -> np.ndarray:
@@ -291,6 +294,7 @@ class ResidualBase:
         self.fade = self.spec.fade(position, goal_position)
         if self.spec.space == "twist-limit":
             self.pose = self._rows(position, quaternion, goal_position, goal_quaternion)
+            self.base_limit = self.pid.twist_limit(*self.pose)
         return self._entries(self.pid, position, quaternion, nu, goal_position,
                              goal_quaternion)
 
@@ -308,7 +312,7 @@ class ResidualBase:
             position, quaternion, goal_position, goal_quaternion = self.pose
             nu_d = self.pid.twist_command(position, quaternion, self.nu, goal_position,
                                           goal_quaternion,
-                                          self.twist_limit * 2.0 ** (scale * residual))
+                                          self.base_limit * 2.0 ** (scale * residual))
         elif self.spec.space == "twist-gain":
             nu_d = np.asarray(base) * self.twist_limit * 2.0 ** (scale * residual)
         else:
@@ -318,12 +322,13 @@ class ResidualBase:
 
     def demonstrated(self, pid: CascadedPID | None) -> np.ndarray | None:
         """What a PID demonstrator's last step gives :meth:`label` in this space: its
-        body wrench (``wrench``), its commanded twist (``twist``, ``twist-gain``), its
-        ν_max per row (``twist-limit``); None for ``pwm``, or without a PID."""
+        body wrench (``wrench``), its commanded twist (``twist``, ``twist-gain``), the
+        ν_max per row it commanded at (``twist-limit``, graded or not); None for ``pwm``,
+        or without a PID."""
         if pid is None or self.spec.space == "pwm":
             return None
         if self.spec.space == "twist-limit":
-            return np.broadcast_to(pid.gains.outer.output_limit, pid.last_nu_d.shape).copy()
+            return pid.last_twist_limit
         return pid.last_tau if self.spec.space == "wrench" else pid.last_nu_d
 
     def label(self, action: np.ndarray, base: np.ndarray,
@@ -345,7 +350,7 @@ class ResidualBase:
             raise ValueError(f"a {self.spec.space} residual's label needs the "
                              f"demonstrator's {self.spec.space}")
         if self.spec.space == "twist-limit":
-            return residual_label(np.log2(np.asarray(command) / self.twist_limit), 0.0,
+            return residual_label(np.log2(np.asarray(command) / self.base_limit), 0.0,
                                   scale) * self.dof_mask * acting
         if self.spec.space == "twist-gain":
             # both as shares of ν_max, as the base was observed: its own flights give 1 exactly
@@ -375,8 +380,9 @@ class ResidualBase:
         # where a fresh PID's own history stands after its first step).
         pid.prev_nu[idx] = nu
         self.nu[idx] = nu
-        for rows, value in zip(self.pose, self._rows(position, quaternion, goal_position,
-                                                     goal_quaternion), strict=True):
+        fresh_pose = self._rows(position, quaternion, goal_position, goal_quaternion)
+        for rows, value in zip(self.pose, fresh_pose, strict=True):
             rows[idx] = value
+        self.base_limit[idx] = fresh.twist_limit(*fresh_pose)
         self.fade[idx] = self.spec.fade(position, goal_position)
         return a

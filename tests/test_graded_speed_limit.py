@@ -1,11 +1,16 @@
-"""evaluation/analysis/graded_speed_limit.py: a PID whose translational speed limit grows
-with the distance to the goal, and the PID's per-row twist limit it rests on."""
+"""A PID whose translational speed limit grows with the distance to the goal (a gains
+file's ``graded_limit``, controller_node/pid.py), the per-row twist limit it rests on, and
+evaluation/analysis/graded_speed_limit.py, which flies and writes such gains."""
+
+from dataclasses import replace
 
 import numpy as np
 import pytest
+import yaml
 
+from auvstack.errors import ConfigError
 from auvstack.vehicle import load_vehicle
-from controller_node.pid import CascadedPID, load_gains
+from controller_node.pid import CascadedPID, GradedLimit, gains_from_dict, load_gains
 from evaluation.analysis import graded_speed_limit as graded
 from evaluation.front import STIFF_GAINS
 
@@ -19,7 +24,7 @@ def fly_both(start: np.ndarray, steps: int = 40):
     vehicle = load_vehicle("mola")
     gains = load_gains(STIFF_GAINS).with_twist_limit(0.7)
     plain = CascadedPID(vehicle, gains, allocation="min-power")
-    shaped = graded.GradedLimitPID(vehicle, gains, d0=3.0, exponent=0.67, cap=2.0)
+    shaped = CascadedPID(vehicle, replace(gains, graded_limit=GradedLimit(3.0, 0.67, 2.0)))
     p = np.array([start], float)
     q, nu = LEVEL[None], np.zeros((1, 6))
     out = []
@@ -50,27 +55,71 @@ def test_a_per_row_twist_limit_saturates_each_row_at_its_own_limit():
     limit = np.array([[0.1] * 6, [0.3] * 6])
     nu_d = pid.twist_command(p, q, nu, GOAL, LEVEL, limit)
     np.testing.assert_allclose(nu_d[:, 0], [0.1, 0.3])
-
-
-def test_a_bad_member_or_grading_says_what_to_write():
-    with pytest.raises(SystemExit, match=r"SCALE:D0:EXPONENT:CAP\[:FLOOR\]"):
-        graded.parse_member("0.7:3")
-    with pytest.raises(ValueError, match="CAP >= 1"):
-        graded.GradedLimitPID(load_vehicle("mola"), load_gains(STIFF_GAINS), 3.0, 0.5, 0.5)
+    np.testing.assert_array_equal(pid.last_twist_limit, limit)
 
 
 def test_graded_per_axis_with_a_floor_runs_slower_on_the_middle_metres():
     """--per-axis with FLOOR 0.5: each body axis's limit is ν_max × clip((|e_i| / D0)^k,
     0.5, cap); heave ungraded keeps ν_max, and the angular limit takes its own scale."""
     vehicle = load_vehicle("mola")
-    gains = load_gains(STIFF_GAINS).with_twist_limit(0.8)
-    pid = graded.GradedLimitPID(vehicle, gains, d0=2.0, exponent=0.5, cap=2.0, floor=0.5,
+    stiff = load_gains(STIFF_GAINS)
+    gains = graded.graded_gains(stiff, 0.8, d0=2.0, exponent=0.5, cap=2.0, floor=0.5,
                                 per_axis=True, heave_graded=False, angular_scale=0.75)
-    limit = pid.graded_limit(np.array([[-8.0, 0.25, 3.0]]), LEVEL[None], GOAL, LEVEL)
-    nu_max = gains.outer.output_limit
+    pid = CascadedPID(vehicle, gains)
+    limit = pid.twist_limit(np.array([[-8.0, 0.25, 3.0]]), LEVEL[None], GOAL, LEVEL)
+    nu_max = stiff.with_twist_limit(0.8).outer.output_limit
     np.testing.assert_allclose(limit[0, :3], nu_max[:3] * [2.0, 0.5, 1.0])
     np.testing.assert_allclose(limit[0, 3:], nu_max[3:] * 0.75)
     assert graded.parse_member("0.8:2:0.5:2:0.5") == (0.8, 2.0, 0.5, 2.0, 0.5)
     assert graded.parse_member("0.8:2:0.5:2")[-1] == 1.0
-    with pytest.raises(ValueError, match="FLOOR <= 1"):
-        graded.GradedLimitPID(vehicle, gains, 2.0, 0.5, 2.0, floor=1.5)
+
+
+def test_a_graded_limit_travels_in_the_gains_file_and_keeps_its_twist_limit_scale(tmp_path):
+    """--write writes the member's gains; loaded back (and at a ν_max scale, as the front
+    and a residual's base take it) it flies the limit the script's member flies."""
+    out = tmp_path / "graded.yaml"
+    assert graded.main(["--gains", "learning/config/pid_demo_soft.yaml", "--per-axis",
+                        "--heave-ungraded", "--angular-scale", "0.75", "--write", str(out),
+                        "1:1.853:0.5:1.836:0.459"]) == 0
+    written = load_gains(out)
+    assert written.graded_limit == GradedLimit(1.853, 0.5, 1.836, 0.459, True,
+                                               ("surge", "sway"))
+    member = graded.graded_gains(load_gains("learning/config/pid_demo_soft.yaml"), 0.8,
+                                 1.853, 0.5, 1.836, 0.459, True, False, 0.75)
+    scaled = written.with_twist_limit(0.8)
+    assert scaled.graded_limit == member.graded_limit
+    np.testing.assert_allclose(scaled.outer.output_limit, member.outer.output_limit)
+    assert gains_from_dict(member.to_dict(), "round trip").to_dict() == member.to_dict()
+    # the shipped base of the graded residual recipes is this file
+    shipped = load_gains("learning/config/pid_demo_soft_graded.yaml")
+    assert shipped.to_dict() == written.to_dict()
+
+
+@pytest.mark.parametrize("graded_limit, key", [
+    ({"d0": 0.0, "exponent": 0.5, "cap": 2.0}, "graded_limit"),
+    ({"d0": 2.0, "exponent": 0.5, "cap": 0.5}, "graded_limit"),
+    ({"d0": 2.0, "exponent": 0.5, "cap": 2.0, "floor": 1.5}, "graded_limit"),
+    ({"d0": 2.0, "exponent": 0.5, "cap": 2.0, "dofs": ["yaw"]}, "graded_limit"),
+    ({"d0": 2.0, "exponent": 0.5, "cap": 2.0, "dofs": "surge"}, "graded_limit.dofs"),
+    ({"d0": 2.0, "exponent": 0.5, "cap": 2.0, "per_axis": "yes"}, "graded_limit.per_axis"),
+    ({"d0": "far", "exponent": 0.5, "cap": 2.0}, "graded_limit.d0"),
+    ({"d0": 2.0, "exponent": 0.5}, "graded_limit.cap"),
+    ({"d0": 2.0, "exponent": 0.5, "cap": 2.0, "speed": 1}, "graded_limit.speed"),
+])
+def test_a_bad_graded_limit_names_the_file_and_its_key(tmp_path, graded_limit, key):
+    doc = yaml.safe_load(open(STIFF_GAINS))
+    doc["graded_limit"] = graded_limit
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(doc))
+    with pytest.raises(ConfigError) as err:
+        load_gains(path)
+    assert str(path) in str(err.value) and key in str(err.value)
+
+
+def test_a_bad_member_says_what_to_write():
+    with pytest.raises(SystemExit, match=r"SCALE:D0:EXPONENT:CAP\[:FLOOR\]"):
+        graded.parse_member("0.7:3")
+    with pytest.raises(SystemExit, match="member '0.7:3:0.5:0.5'.*cap >= 1"):
+        graded.main(["0.7:3:0.5:0.5"])
+    with pytest.raises(SystemExit, match="--write takes one member"):
+        graded.main(["--write", "x.yaml", "0.7:3:0.5:2", "0.8:3:0.5:2"])

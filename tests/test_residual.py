@@ -18,6 +18,7 @@ from controller_node.residual import ResidualSpec
 from learning.env import AUVBatch, EnvConfig
 
 GAINS = "learning/config/pid_demo_hp_robust.yaml"
+GRADED_GAINS = "learning/config/pid_demo_soft_graded.yaml"  # per-axis graded_limit
 
 
 WRENCH = {"space": "wrench", "allocation": "min-power"}
@@ -27,9 +28,9 @@ TWIST_GAIN = {"space": "twist-gain", "allocation": "min-power"}
 
 
 def residual_env(n: int, scale: float = 0.5, twist: float = 1.0, seed: int = 3,
-                 **space) -> AUVBatch:
+                 gains: str = GAINS, **space) -> AUVBatch:
     return AUVBatch(n, EnvConfig(observation="integral", start_distribution="paper",
-                                 residual={"gains": GAINS, "scale": scale,
+                                 residual={"gains": gains, "scale": scale,
                                            "twist_limit_scale": twist, **space}), seed=seed)
 
 
@@ -131,17 +132,20 @@ def test_a_wrench_residual_flies_the_clipped_wrench_by_its_allocation():
         batch.expert_label(np.zeros((3, 8)))
 
 
+@pytest.mark.parametrize("gains_path", [GAINS, GRADED_GAINS], ids=["plain", "graded"])
 @pytest.mark.parametrize("space", [TWIST, TWIST_LIMIT, TWIST_GAIN],
                          ids=["twist", "twist-limit", "twist-gain"])
-def test_a_zero_twist_residual_flies_the_min_power_pid_through_resets_and_labels_zero(space):
+def test_a_zero_twist_residual_flies_the_min_power_pid_through_resets_and_labels_zero(
+        space, gains_path):
     """Spaces twist, twist-limit and twist-gain: at a_π = 0 the thrusters fly the base PID
-    (ν_max × 0.7, min-power), also in rows that restart while the others fly on; the policy observes
-    ν_d,PID / ν_max, and that PID's own flights label a_π = 0 exactly."""
-    batch = residual_env(4, twist=0.7, **space)
+    (ν_max × 0.7, min-power; its limit graded by the distance to go or not), also in rows
+    that restart while the others fly on; the policy observes ν_d,PID / ν_max, and that
+    PID's own flights label a_π = 0 exactly."""
+    batch = residual_env(4, twist=0.7, gains=gains_path, **space)
     batch.reset_indices(np.arange(4))
     assert batch.config.action_dim == 6 and batch.base_action.shape == (4, 6)
-    gains = load_gains(GAINS).with_twist_limit(0.7)
-    pid = PIDController(batch.vehicle, GAINS, "min-power")
+    gains = load_gains(gains_path).with_twist_limit(0.7)
+    pid = PIDController(batch.vehicle, gains_path, "min-power")
     pid.pid.gains = gains
     pid.reset(4)
     for k in range(120):
@@ -152,8 +156,9 @@ def test_a_zero_twist_residual_flies_the_min_power_pid_through_resets_and_labels
             pid.pid.prev_nu[[1, 3]] = batch.state.nu[[1, 3]]  # a fresh PID's ν̇ is 0
         s = batch.state
         expected = pid.act(s.position, s.quaternion, s.nu, batch.goal, task.GOAL_QUATERNION)
-        np.testing.assert_allclose(batch.observe()[:, -6:],
-                                   pid.pid.last_nu_d / gains.outer.output_limit, atol=1e-6)
+        # a graded limit lets ν_d,PID exceed ν_max: the observation holds it at ±1
+        np.testing.assert_allclose(batch.observe()[:, -6:], np.clip(
+            pid.pid.last_nu_d / gains.outer.output_limit, -1.0, 1.0), atol=1e-6)
         label = batch.expert_label(task.pwm_to_action(expected),
                                    batch.base.demonstrated(pid.pid))
         np.testing.assert_array_equal(label, np.zeros((4, 6)))
@@ -163,15 +168,15 @@ def test_a_zero_twist_residual_flies_the_min_power_pid_through_resets_and_labels
         batch.expert_label(np.zeros((4, 8)))
 
 
-def min_power_base(space: dict):
+def min_power_base(space: dict, gains_path: str = GAINS):
     """A 3-env residual batch in ``space`` on the ν_max × 0.7 base (κ = 0.5), a separate
     min-power PID with the same gains to check it against, and three residuals to fly:
     all +1, all −1, mixed."""
     from controller_node.pid import CascadedPID
 
-    batch = residual_env(3, scale=0.5, twist=0.7, **space)
+    batch = residual_env(3, scale=0.5, twist=0.7, gains=gains_path, **space)
     batch.reset_indices(np.arange(3))
-    gains = load_gains(GAINS).with_twist_limit(0.7)
+    gains = load_gains(gains_path).with_twist_limit(0.7)
     pid = CascadedPID(batch.vehicle, gains, allocation="min-power")
     pid.reset(3)
     residual = np.array([[1.0] * 6, [-1.0] * 6, [0.3, -0.2, 0.1, 0.0, 0.05, -0.1]])
@@ -208,31 +213,33 @@ def test_a_twist_residual_flies_the_corrected_twist_through_the_pids_inner_loop(
         np.zeros((3, 8)), target * gains.outer.output_limit), target, atol=1e-12)
 
 
-def test_a_twist_limit_residual_scales_each_dofs_limit_by_a_power_of_two():
-    """ν_max,eff = ν_max ⊙ 2^(κ a_π): the PID's own outer loop saturates at that limit (its
-    integrator advanced once per step, by the flown loop), its inner loop tracks the
-    result, min-power allocates it; a demonstrator at twice the base's ν_max labels
-    a_π = 1 / κ, clipped to 1."""
-    batch, gains, pid, residual = min_power_base(TWIST_LIMIT)
-    limit = gains.outer.output_limit * 2.0 ** (0.5 * residual)
+@pytest.mark.parametrize("gains_path", [GAINS, GRADED_GAINS], ids=["plain", "graded"])
+def test_a_twist_limit_residual_scales_each_dofs_limit_by_a_power_of_two(gains_path):
+    """ν_max,eff = ν_max ⊙ 2^(κ a_π), ν_max the base's own limit at the observed pose
+    (graded by the distance to go where its gains say so): the PID's own outer loop
+    saturates at that limit (its integrator advanced once per step, by the flown loop),
+    its inner loop tracks the result, min-power allocates it; a demonstrator at twice the
+    base's ν_max labels a_π = 1 / κ, clipped to 1."""
+    batch, gains, pid, residual = min_power_base(TWIST_LIMIT, gains_path)
     for _ in range(30):
         s = batch.state
         nu_d = pid.twist_command(s.position, s.quaternion, s.nu, batch.goal,
                                  task.GOAL_QUATERNION, advance=False)
         np.testing.assert_allclose(batch.base_action, nu_d / gains.outer.output_limit,
                                    atol=1e-12)
+        base_limit = pid.twist_limit(s.position, s.quaternion, batch.goal,
+                                     task.GOAL_QUATERNION)
         commanded = pid.twist_command(s.position, s.quaternion, s.nu, batch.goal,
-                                      task.GOAL_QUATERNION, limit)
+                                      task.GOAL_QUATERNION, base_limit * 2.0 ** (0.5 * residual))
         expected = pid.allocator.pwm(pid.wrench_for_twist(s.nu, commanded))
         batch.step(residual)
         np.testing.assert_allclose(task.action_to_pwm(batch.prev_action), expected, atol=1e-9)
-    assert np.any(np.abs(commanded) > gains.outer.output_limit + 1e-9)  # beyond ν_max
+    assert np.any(np.abs(commanded) > base_limit + 1e-9)  # beyond the base's limit
     np.testing.assert_allclose(batch.base.pid.int_outer, pid.int_outer, atol=1e-12)
-    label = batch.expert_label(np.zeros((3, 8)), np.tile(2.0 * gains.outer.output_limit,
-                                                         (3, 1)))
+    base_limit = batch.base.base_limit  # at the pose the batch observed last
+    label = batch.expert_label(np.zeros((3, 8)), 2.0 * base_limit)
     np.testing.assert_array_equal(label, 1.0)
-    label = batch.expert_label(np.zeros((3, 8)), np.tile(gains.outer.output_limit * 2 ** 0.25,
-                                                         (3, 1)))
+    label = batch.expert_label(np.zeros((3, 8)), base_limit * 2 ** 0.25)
     np.testing.assert_allclose(label, 0.5, atol=1e-12)
 
 
@@ -358,12 +365,14 @@ def test_a_residuals_fade_radius_travels_in_its_record_and_a_bad_one_names_its_k
 @pytest.mark.parametrize("space", [{}, WRENCH, TWIST, {**TWIST, "dofs": ["surge", "heave"]},
                                    {**TWIST, "dofs": ["surge", "sway"], "fade_radius": 1.5},
                                    {**TWIST_LIMIT, "fade_radius": 0.25},
+                                   {**TWIST_LIMIT, "gains": GRADED_GAINS},
                                    {**TWIST_GAIN, "fade_radius": 0.25}],
                          ids=["pwm", "wrench", "twist", "twist-surge-heave", "twist-faded",
-                              "twist-limit", "twist-gain"])
+                              "twist-limit", "twist-limit-graded", "twist-gain"])
 def test_the_runtime_controller_flies_a_residual_policy_as_the_env_does(space):
-    """PolicyController rebuilds the base PID from the policy's record and takes the env's
-    observations step for step; the PWM is the env's applied action."""
+    """PolicyController rebuilds the base PID from the policy's record (a graded limit
+    included) and takes the env's observations step for step; the PWM is the env's
+    applied action."""
     batch = residual_env(5, scale=0.4, **space)
     batch.reset_indices(np.arange(5))
     policy = random_policy(batch.config.policy_obs_dim, batch.config.residual_spec())

@@ -19,68 +19,48 @@ and Table II's five metrics on the 729 grid, min-power allocation, in-process an
 off. Options: ``--gains`` another PID gains file (default the attitude-stiff one);
 ``--per-axis`` grades each body axis on its own error |e_i| instead of ‖p_d − p‖ (the
 grid's RMSE is per axis); ``--heave-ungraded`` leaves heave at ν_max × scale;
-``--angular-scale A`` the angular limit × A on top of scale.
+``--angular-scale A`` the angular limit × A on top of scale; ``--write PATH`` writes the
+one member's gains file (its ``graded_limit`` and limits, ``controller_node/pid.py``) for
+the PID, a residual's base or ``make front --pids`` instead of flying it.
 """
 
 from __future__ import annotations
 
 import sys
+from dataclasses import replace
 from pathlib import Path
 
-import numpy as np
-
 from auvstack.cli import OneLineArgumentParser, run_main
-from auvstack.vehicle import Vehicle, load_vehicle
+from auvstack.vehicle import load_vehicle
 from controller_node.controllers import PIDController
-from controller_node.pid import CascadedPID, PIDGains, load_gains
+from controller_node.pid import (
+    TRANSLATIONAL_DOFS,
+    CascadedPID,
+    GradedLimit,
+    PIDGains,
+    load_gains,
+    save_gains,
+)
 from evaluation.front import FIVE, STIFF_GAINS, point
 from power_monitor.model import PowerModel
 
 DEFAULT_MEMBERS = ("0.75:4:0.67:2", "0.65:3:0.67:2", "0.65:2:0.5:2")
 
 
-class GradedLimitPID(CascadedPID):
-    """A cascaded PID whose translational ν_max grows with the distance to the goal
-    (module docstring); at ‖p_d − p‖ ≤ ``d0`` it is the PID with ``gains`` itself."""
-
-    def __init__(self, vehicle: Vehicle, gains: PIDGains, d0: float, exponent: float,
-                 cap: float, allocation: str = "min-power", floor: float = 1.0,
-                 per_axis: bool = False, heave_graded: bool = True,
-                 angular_scale: float = 1.0):
-        if not (d0 > 0 and exponent >= 0 and cap >= 1 and 0 < floor <= 1
-                and angular_scale > 0):
-            raise ValueError(f"graded limit needs D0 > 0, EXPONENT >= 0, CAP >= 1, "
-                             f"0 < FLOOR <= 1 and an angular scale > 0, got {d0}, {exponent}, "
-                             f"{cap}, {floor}, {angular_scale}")
-        super().__init__(vehicle, gains, allocation=allocation)
-        self.d0, self.exponent, self.cap, self.floor = d0, exponent, cap, floor
-        self.per_axis, self.heave_graded = per_axis, heave_graded
-        self.angular_scale = angular_scale
-
-    def graded_limit(self, position, quaternion, goal_position, goal_quaternion) -> np.ndarray:
-        """Each row's ν_max (N, 6): translational × clip((d / d0)^exponent, floor, cap),
-        d the distance to the goal or, per axis, that body axis's |e_i|."""
-        if self.per_axis:
-            e_body = self.pose_error_body(position, quaternion, goal_position,
-                                          goal_quaternion)[:, :3]
-            distance = np.abs(e_body)
-        else:
-            distance = np.linalg.norm(np.asarray(goal_position, float)
-                                      - np.asarray(position, float), axis=-1)[:, None]
-        factor = np.clip((distance / self.d0) ** self.exponent, self.floor, self.cap)
-        grade = np.ones((len(factor), 6))
-        grade[:, :3] = factor
-        if not self.heave_graded:
-            grade[:, 2] = 1.0
-        grade[:, 3:] = self.angular_scale
-        return self.gains.outer.output_limit * grade
-
-    def twist_command(self, position, quaternion, nu, goal_position, goal_quaternion,
-                      twist_limit=None) -> np.ndarray:
-        limit = self.graded_limit(position, quaternion, goal_position, goal_quaternion) \
-            if twist_limit is None else twist_limit
-        return super().twist_command(position, quaternion, nu, goal_position,
-                                     goal_quaternion, limit)
+def graded_gains(gains: PIDGains, scale: float, d0: float, exponent: float, cap: float,
+                 floor: float = 1.0, per_axis: bool = False, heave_graded: bool = True,
+                 angular_scale: float = 1.0) -> PIDGains:
+    """``gains`` at ν_max × ``scale``, angular ν_max × ``angular_scale`` on top, with the
+    translational limit graded (:class:`controller_node.pid.GradedLimit`): what a gains
+    file's ``graded_limit`` flies (module docstring)."""
+    if not angular_scale > 0:
+        raise ValueError(f"the angular scale must be > 0, got {angular_scale}")
+    scaled = gains.with_twist_limit(scale)
+    limit = scaled.outer.output_limit.copy()
+    limit[3:] *= angular_scale
+    dofs = TRANSLATIONAL_DOFS if heave_graded else TRANSLATIONAL_DOFS[:2]
+    return replace(scaled, outer=replace(scaled.outer, output_limit=limit),
+                   graded_limit=GradedLimit(d0, exponent, cap, floor, per_axis, dofs))
 
 
 def parse_member(text: str) -> tuple[float, float, float, float, float]:
@@ -103,20 +83,36 @@ def main(argv: list[str]) -> int:
     p.add_argument("--per-axis", action="store_true")
     p.add_argument("--heave-ungraded", action="store_true")
     p.add_argument("--angular-scale", type=float, default=1.0)
+    p.add_argument("--write", metavar="PATH", default=None)
     args = p.parse_args(argv)
+    gains = load_gains(args.gains)  # a missing or malformed file: one line, before any row
+    members = {}
+    for text in args.members:
+        scale, d0, exponent, cap, floor = parse_member(text)
+        try:
+            members[text] = graded_gains(gains, scale, d0, exponent, cap, floor,
+                                         args.per_axis, not args.heave_ungraded,
+                                         args.angular_scale)
+        except ValueError as err:
+            raise SystemExit(f"graded_speed_limit: member '{text}': {err}") from None
+    if args.write is not None:
+        if len(members) != 1:
+            raise SystemExit(f"graded_speed_limit: --write takes one member, got "
+                             f"{len(members)}")
+        [member] = members.values()
+        save_gains(member, args.write, tuning={"graded_from": args.gains,
+                                               "member": args.members[0]})
+        print(f"wrote {args.write}")
+        return 0
     vehicle = load_vehicle("mola")
     power = PowerModel(vehicle.supply_voltage)
-    members = [parse_member(m) for m in args.members]
-    gains = load_gains(args.gains)  # a missing or malformed file: one line, before any row
     label = Path(args.gains).stem
     print("| member (scale, D0 m, exponent, cap, floor) | power (W) | x / y / z RMSE (m) "
           "| θ (rad) | t_s (s) | settled |\n|---|---|---|---|---|---|")
-    for scale, d0, exponent, cap, floor in members:
+    for text, member in members.items():
+        scale, d0, exponent, cap, floor = parse_member(text)
         controller = PIDController(vehicle, args.gains, "min-power")
-        controller.pid = GradedLimitPID(vehicle, gains.with_twist_limit(scale), d0, exponent,
-                                        cap, floor=floor, per_axis=args.per_axis,
-                                        heave_graded=not args.heave_ungraded,
-                                        angular_scale=args.angular_scale)
+        controller.pid = CascadedPID(vehicle, member, allocation="min-power")
         r = point(controller, vehicle, power)
         x, y, z, theta, t_s = (r[k] for k in FIVE)
         print(f"| {label} ×{scale:g}, graded {d0:g} / {exponent:g} / {cap:g} / {floor:g} "
