@@ -207,7 +207,8 @@ class CascadedPID:
         self.prev_nu: np.ndarray | None = None
         self.last_tau = np.zeros((n, 6))
         self.last_nu_d = np.zeros((n, 6))
-        self.last_twist_limit = np.broadcast_to(self.gains.outer.output_limit, (n, 6)).copy()
+        # read-only (N, 6) views of the limit each row last commanded at: no copy per step
+        self.last_twist_limit = np.broadcast_to(self.gains.outer.output_limit, (n, 6))
 
     @staticmethod
     def pose_error_body(position, quaternion, goal_position, goal_quaternion) -> np.ndarray:
@@ -256,7 +257,7 @@ class CascadedPID:
         nu_d, integral = self._loop(self.gains.outer, e_eta, self.int_outer, nu, twist_limit)
         if advance:
             self.int_outer, self.last_nu_d = integral, nu_d
-            self.last_twist_limit = np.broadcast_to(twist_limit, nu_d.shape).copy()
+            self.last_twist_limit = np.broadcast_to(twist_limit, nu_d.shape)
         return nu_d
 
     def wrench_for_twist(self, nu, nu_d) -> np.ndarray:

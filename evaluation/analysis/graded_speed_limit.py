@@ -86,20 +86,20 @@ def main(argv: list[str]) -> int:
     p.add_argument("--write", metavar="PATH", default=None)
     args = p.parse_args(argv)
     gains = load_gains(args.gains)  # a missing or malformed file: one line, before any row
-    members = {}
+    members = []  # (SCALE, D0, EXPONENT, CAP, FLOOR), its gains
     for text in args.members:
-        scale, d0, exponent, cap, floor = parse_member(text)
+        values = parse_member(text)
         try:
-            members[text] = graded_gains(gains, scale, d0, exponent, cap, floor,
-                                         args.per_axis, not args.heave_ungraded,
-                                         args.angular_scale)
+            members.append((values, graded_gains(gains, *values, args.per_axis,
+                                                 not args.heave_ungraded,
+                                                 args.angular_scale)))
         except ValueError as err:
             raise SystemExit(f"graded_speed_limit: member '{text}': {err}") from None
     if args.write is not None:
         if len(members) != 1:
             raise SystemExit(f"graded_speed_limit: --write takes one member, got "
                              f"{len(members)}")
-        [member] = members.values()
+        [(_, member)] = members
         save_gains(member, args.write, tuning={"graded_from": args.gains,
                                                "member": args.members[0]})
         print(f"wrote {args.write}")
@@ -109,8 +109,7 @@ def main(argv: list[str]) -> int:
     label = Path(args.gains).stem
     print("| member (scale, D0 m, exponent, cap, floor) | power (W) | x / y / z RMSE (m) "
           "| θ (rad) | t_s (s) | settled |\n|---|---|---|---|---|---|")
-    for text, member in members.items():
-        scale, d0, exponent, cap, floor = parse_member(text)
+    for (scale, d0, exponent, cap, floor), member in members:
         controller = PIDController(vehicle, args.gains, "min-power")
         controller.pid = CascadedPID(vehicle, member, allocation="min-power")
         r = point(controller, vehicle, power)
