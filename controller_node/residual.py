@@ -264,7 +264,9 @@ class ResidualBase:
         self.base_limit = np.broadcast_to(self.twist_limit, (n, DOF)).copy()
 
     def _entries(self, pid: CascadedPID, position, quaternion, nu, goal_position,
-                 goal_quaternion) -> np.ndarray:
+                 goal_quaternion, twist_limit=None) -> np.ndarray:
+        """The base's entries (module docstring); ``twist_limit`` is the twist-limit
+        space's base ν_max at this pose, worked out once by the caller."""
         if self.spec.space == "pwm":
             return task.pwm_to_action(pid.step(position, quaternion, nu, goal_position,
                                                goal_quaternion))
@@ -273,7 +275,7 @@ class ResidualBase:
             return tau / self.wrench_limit
         # twist-limit: observed only, applied() advances ∫e_η at the limit it flies
         nu_d = pid.twist_command(position, quaternion, nu, goal_position, goal_quaternion,
-                                 advance=self.spec.space != "twist-limit")
+                                 twist_limit, advance=self.spec.space != "twist-limit")
         return nu_d / self.twist_limit
 
     @staticmethod
@@ -295,6 +297,8 @@ class ResidualBase:
         if self.spec.space == "twist-limit":
             self.pose = self._rows(position, quaternion, goal_position, goal_quaternion)
             self.base_limit = self.pid.twist_limit(*self.pose)
+            return self._entries(self.pid, position, quaternion, nu, goal_position,
+                                 goal_quaternion, self.base_limit)
         return self._entries(self.pid, position, quaternion, nu, goal_position,
                              goal_quaternion)
 
@@ -369,7 +373,10 @@ class ResidualBase:
         as they are."""
         fresh = CascadedPID(self.vehicle, self.spec.gains)
         fresh.reset(len(idx))
-        a = self._entries(fresh, position, quaternion, nu, goal_position, goal_quaternion)
+        fresh_pose = self._rows(position, quaternion, goal_position, goal_quaternion)
+        fresh_limit = fresh.twist_limit(*fresh_pose)
+        a = self._entries(fresh, position, quaternion, nu, goal_position, goal_quaternion,
+                          fresh_limit if self.spec.space == "twist-limit" else None)
         pid = self.pid
         n = pid.int_outer.shape[0]
         if pid.prev_nu is None:  # no step yet
@@ -380,9 +387,8 @@ class ResidualBase:
         # where a fresh PID's own history stands after its first step).
         pid.prev_nu[idx] = nu
         self.nu[idx] = nu
-        fresh_pose = self._rows(position, quaternion, goal_position, goal_quaternion)
         for rows, value in zip(self.pose, fresh_pose, strict=True):
             rows[idx] = value
-        self.base_limit[idx] = fresh.twist_limit(*fresh_pose)
+        self.base_limit[idx] = fresh_limit
         self.fade[idx] = self.spec.fade(position, goal_position)
         return a
