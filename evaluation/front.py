@@ -108,6 +108,17 @@ def beyond(policy: dict, pid: dict) -> bool:
     return policy["power"] <= pid["power"] and all(policy[k] < pid[k] for k in FIVE)
 
 
+def seed_group(name: str) -> str | None:
+    """The recipe a policy row ``SWEEP/GROUP-seedN`` is a seed of (:func:`seed_means`),
+    None for a row that is not a sweep trial's."""
+    match = SEED_SUFFIX.search(name)
+    if not match:
+        return None
+    group = name[:match.start()]
+    sweep, _, recipe = group.rpartition("/")
+    return recipe if sweep and recipe != "base" else group
+
+
 def seed_means(policies: dict) -> dict:
     """One more row for each group of two or more policies whose trials differ only in
     their seed (``SWEEP/GROUP-seedN``): ``GROUP, mean of N seeds``, each metric the mean
@@ -117,11 +128,9 @@ def seed_means(policies: dict) -> dict:
     front holds on this row or not at all."""
     groups: dict[str, list[dict]] = {}
     for name, r in policies.items():
-        match = SEED_SUFFIX.search(name)
-        if match:
-            group = name[:match.start()]
-            sweep, _, recipe = group.rpartition("/")
-            groups.setdefault(recipe if sweep and recipe != "base" else group, []).append(r)
+        group = seed_group(name)
+        if group is not None:
+            groups.setdefault(group, []).append(r)
     means = {}
     for group, rows in groups.items():
         if len(rows) > 1:
@@ -316,9 +325,15 @@ def figure(family: dict, policies: dict, path: Path,
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    # A recipe with a mean row is drawn as that row, its seeds as small dots in its colour
+    # beside it: the mean is what a claim rests on, and twelve stars hide it.
+    mean_of = {n.split(", mean of ")[0]: n for n in policies if ", mean of " in n}
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    colour = {n: colours[(2 + i) % len(colours)]
+              for i, n in enumerate(n for n in policies if seed_group(n) not in mean_of)}
     # The legend goes below both plots: policy rows are named by their sweep and trial,
     # and inside an axes that many long names would squeeze the plot to a sliver.
-    legend_rows = 2 + (len(policies) + 1) // 2
+    legend_rows = 2 + (len(colour) + 1) // 2
     legend_height = 0.22 * legend_rows  # inches
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.5 + legend_height))
     for ax, key, label in ((axes[0], "rmse", "‖e_p‖ RMSE (m)"),
@@ -331,8 +346,13 @@ def figure(family: dict, policies: dict, path: Path,
                 ax.annotate(n.split("×")[1].split(",")[0], (r[key], r["power"]), fontsize=7,
                             textcoords="offset points", xytext=(3, 3))
         for n, r in policies.items():
-            ax.plot(r[key], r["power"], "^" if "min-power" in n else "*", markersize=11,
-                    label=n)
+            if n in colour:
+                marker = "^" if "min-power" in n else "*"
+                ax.plot(r[key], r["power"], marker, markersize=11, color=colour[n],
+                        label=f"{n} (its seeds: dots)" if n in mean_of.values() else n)
+            else:
+                ax.plot(r[key], r["power"], ".", markersize=5, alpha=0.6,
+                        color=colour[mean_of[seed_group(n)]])
         ax.set_xlabel(label)
         ax.set_ylabel("mean power (W)")
         ax.grid(alpha=0.3)

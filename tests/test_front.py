@@ -114,3 +114,19 @@ def test_the_figure_keeps_its_legend_below_the_plots_however_many_policies(tmp_p
            many, "min-power")
     assert imread(few).shape[1] == imread(many).shape[1]  # as wide
     assert imread(many).shape[0] > imread(few).shape[0]  # taller: room for the legend
+
+
+def test_a_recipes_seeds_share_its_mean_rows_legend_entry(tmp_path):
+    from matplotlib.image import imread
+
+    from evaluation.front import figure, seed_means
+
+    family = {f"PID tuned ×{s}, min-power": row(100.0 * s, 1.0 / s) for s in (0.5, 1.0)}
+    seeds = {f"sweep/recipe-seed{i}": row(90.0 + i, 1.2) for i in range(1, 7)}
+    means = seed_means(seeds)
+    assert list(means) == ["recipe, mean of 6 seeds"]
+    with_seeds, mean_only = tmp_path / "with_seeds.png", tmp_path / "mean_only.png"
+    figure(family, {**seeds, **means}, with_seeds, "min-power")
+    figure(family, means, mean_only, "min-power")
+    # one legend entry either way: the seeds add dots, not legend rows
+    assert imread(with_seeds).shape == imread(mean_only).shape
