@@ -294,13 +294,12 @@ class ResidualBase:
         belong to run in :meth:`applied`)."""
         self.nu = np.array(nu, dtype=float).reshape(-1, DOF)
         self.fade = self.spec.fade(position, goal_position)
+        limit = None
         if self.spec.space == "twist-limit":
             self.pose = self._rows(position, quaternion, goal_position, goal_quaternion)
-            self.base_limit = self.pid.twist_limit(*self.pose)
-            return self._entries(self.pid, position, quaternion, nu, goal_position,
-                                 goal_quaternion, self.base_limit)
+            self.base_limit = limit = self.pid.twist_limit(*self.pose)
         return self._entries(self.pid, position, quaternion, nu, goal_position,
-                             goal_quaternion)
+                             goal_quaternion, limit)
 
     def applied(self, base: np.ndarray, residual: np.ndarray) -> np.ndarray:
         """The action a (N, 8) the thrusters fly for the correction a_π ``residual`` on
