@@ -59,6 +59,7 @@ FIVE = ("rmse_x", "rmse_y", "rmse_z", "rmse_theta", "settling_time_s")
 FIVE_NAMES = {"rmse_x": "x", "rmse_y": "y", "rmse_z": "z", "rmse_theta": "θ",
               "settling_time_s": "t_s"}
 SEED_SUFFIX = re.compile(r"-seed\d+$")  # a sweep trial's name ends with its seed
+MEAN_OF = ", mean of "  # a seed-mean row's name: GROUP, mean of N seeds
 
 
 def point(controller, vehicle, power) -> dict:
@@ -135,7 +136,7 @@ def seed_means(policies: dict) -> dict:
     for group, rows in groups.items():
         if len(rows) > 1:
             mean = {k: sum(r[k] for r in rows) / len(rows) for k in ("power", "rmse", *FIVE)}
-            means[f"{group}, mean of {len(rows)} seeds"] = {
+            means[f"{group}{MEAN_OF}{len(rows)} seeds"] = {
                 **mean, "settled": min(r["settled"] for r in rows)}
     return means
 
@@ -327,7 +328,7 @@ def figure(family: dict, policies: dict, path: Path,
 
     # A recipe with a mean row is drawn as that row, its seeds as small dots in its colour
     # beside it: the mean is what a claim rests on, and twelve stars hide it.
-    mean_of = {n.split(", mean of ")[0]: n for n in policies if ", mean of " in n}
+    mean_of = {n.split(MEAN_OF)[0]: n for n in policies if MEAN_OF in n}
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     colour = {n: colours[(2 + i) % len(colours)]
               for i, n in enumerate(n for n in policies if seed_group(n) not in mean_of)}
