@@ -14,7 +14,7 @@ From the paper-form weights α (``--paper-alpha``, else the recipe's own if its 
 paper, else Table I's weights of its ``env.reward``) it prints the metric-form weights
 that make each term add up to what it does in the paper form over these flights,
 α_metric,i = α_i · S_paper,i / S_metric,i: eq. 5 in Table II's units with the paper's
-balance between the terms (docs/training.md, "In Table II's units"). About 1-1.5 min for
+balance between the terms (docs/training.md, "Towards the front"). About 1-1.5 min for
 128 episodes on one core.
 """
 
