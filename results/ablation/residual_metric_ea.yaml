@@ -3,7 +3,7 @@
 # thrusters' watts in place of eq. 5's |e| and Σ|a|. Each α is set so that its term adds
 # up, over the base PID's own flights from the wide starts, to what the paper's TQC-EA
 # term does (z's twice as much error weight: its squares are small). docs/training.md,
-# "Residual policies"; sweeps/residual_metric_ea.yaml, seeds 1-3.
+# "Towards the front"; sweeps/residual_metric_ea.yaml, seeds 1-3.
 base: results/ablation/residual_free_ea.yaml
 name: residual-metric-ea
 env:

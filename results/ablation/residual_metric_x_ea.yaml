@@ -1,6 +1,6 @@
 # residual_metric_ea.yaml with x's error weighted 2x and y's 0.5x: x is the metric every
 # residual loses to the PID family, y the one it has to spare (docs/training.md,
-# "Residual policies"; sweeps/residual_metric_x_ea.yaml, seeds 1-3).
+# "Towards the front"; sweeps/residual_metric_x_ea.yaml, seeds 1-3).
 base: results/ablation/residual_metric_ea.yaml
 name: residual-metric-x-ea
 env:

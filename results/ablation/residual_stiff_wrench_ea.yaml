@@ -2,7 +2,7 @@
 # at 0.7 ν_max (learning/config/pid_demo_hp.yaml, min-power: 93.1 W on the grid), trained
 # without delay (those gains chatter under it), and with eq. 5's energy weight α6 halved
 # (-0.3 → -0.15) so that the policy may spend watts where they buy the most accuracy.
-# An attempt at the min-power PID family's front (docs/training.md, "Residual policies";
+# An attempt at the min-power PID family's front (docs/training.md, "Towards the front";
 # sweeps/residual_stiff_wrench_ea.yaml, seeds 1-3).
 base: results/ablation/residual_wrench_ea.yaml
 name: residual-stiff-wrench-ea
