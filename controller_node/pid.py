@@ -232,7 +232,12 @@ class CascadedPID:
     def twist_limit(self, position, quaternion, goal_position, goal_quaternion) -> np.ndarray:
         """Each row's ν_max (N, 6) at this pose: the outer loop's output limit, graded by
         the distance to go where the gains have a ``graded_limit`` (module docstring)."""
-        e_eta = self.pose_error_body(position, quaternion, goal_position, goal_quaternion)
+        return self.twist_limit_for(
+            self.pose_error_body(position, quaternion, goal_position, goal_quaternion))
+
+    def twist_limit_for(self, e_eta: np.ndarray) -> np.ndarray:
+        """Each row's ν_max (N, 6) for the pose errors ``e_eta`` (N, 6) of
+        :meth:`pose_error_body`."""
         return np.broadcast_to(self._limit_for(e_eta), e_eta.shape).copy()
 
     def _limit_for(self, e_eta: np.ndarray) -> np.ndarray:
@@ -248,10 +253,15 @@ class CascadedPID:
         given, else :meth:`twist_limit`; advances its integrator, unless ``advance`` is
         False (the command this step would give, its integrator and last command
         untouched)."""
+        e_eta = self.pose_error_body(position, quaternion, goal_position, goal_quaternion)
+        return self.outer_loop(e_eta, nu, twist_limit, advance)
+
+    def outer_loop(self, e_eta, nu, twist_limit=None, advance: bool = True) -> np.ndarray:
+        """:meth:`twist_command` for the pose errors ``e_eta`` (N, 6) of
+        :meth:`pose_error_body`, worked out once by a caller that needs them again."""
         nu = np.asarray(nu, dtype=float)
         if self.int_outer.shape[0] != nu.shape[0]:
             self.reset(nu.shape[0])
-        e_eta = self.pose_error_body(position, quaternion, goal_position, goal_quaternion)
         if twist_limit is None:
             twist_limit = self._limit_for(e_eta)
         nu_d, integral = self._loop(self.gains.outer, e_eta, self.int_outer, nu, twist_limit)

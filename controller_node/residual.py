@@ -257,25 +257,27 @@ class ResidualBase:
         # the twist space's inner loop runs in applied(), on the ν the step was observed at
         self.nu = np.zeros((n, DOF))
         self.fade = np.ones((n, 1))  # κ_eff / κ at the position the step was observed at
-        # the twist-limit space's outer loop runs in applied() too, on the pose observed
-        self.pose = (np.zeros((n, 3)), np.tile([1.0, 0.0, 0.0, 0.0], (n, 1)),
-                     np.zeros((n, 3)), np.tile([1.0, 0.0, 0.0, 0.0], (n, 1)))
+        # the twist-limit space's outer loop runs in applied() too, on the e_η observed
+        self.pose_error = np.zeros((n, DOF))
         # the twist-limit space's base ν_max per row at the pose observed (graded or not)
         self.base_limit = np.broadcast_to(self.twist_limit, (n, DOF)).copy()
 
     def _entries(self, pid: CascadedPID, position, quaternion, nu, goal_position,
-                 goal_quaternion, twist_limit=None) -> np.ndarray:
-        """The base's entries (module docstring); ``twist_limit`` is the twist-limit
-        space's base ν_max at this pose, worked out once by the caller."""
+                 goal_quaternion, pose_error=None, twist_limit=None) -> np.ndarray:
+        """The base's entries (module docstring); ``pose_error`` and ``twist_limit`` are
+        the twist-limit space's e_η and base ν_max at this pose, worked out once by the
+        caller."""
         if self.spec.space == "pwm":
             return task.pwm_to_action(pid.step(position, quaternion, nu, goal_position,
                                                goal_quaternion))
         if self.spec.space == "wrench":
             tau = pid.wrench(position, quaternion, nu, goal_position, goal_quaternion)
             return tau / self.wrench_limit
-        # twist-limit: observed only, applied() advances ∫e_η at the limit it flies
-        nu_d = pid.twist_command(position, quaternion, nu, goal_position, goal_quaternion,
-                                 twist_limit, advance=self.spec.space != "twist-limit")
+        if self.spec.space == "twist-limit":
+            # observed only: applied() advances ∫e_η at the limit it flies
+            nu_d = pid.outer_loop(pose_error, nu, twist_limit, advance=False)
+        else:
+            nu_d = pid.twist_command(position, quaternion, nu, goal_position, goal_quaternion)
         return nu_d / self.twist_limit
 
     @staticmethod
@@ -294,12 +296,12 @@ class ResidualBase:
         belong to run in :meth:`applied`)."""
         self.nu = np.array(nu, dtype=float).reshape(-1, DOF)
         self.fade = self.spec.fade(position, goal_position)
-        limit = None
         if self.spec.space == "twist-limit":
-            self.pose = self._rows(position, quaternion, goal_position, goal_quaternion)
-            self.base_limit = limit = self.pid.twist_limit(*self.pose)
+            rows = self._rows(position, quaternion, goal_position, goal_quaternion)
+            self.pose_error = self.pid.pose_error_body(*rows)
+            self.base_limit = self.pid.twist_limit_for(self.pose_error)
         return self._entries(self.pid, position, quaternion, nu, goal_position,
-                             goal_quaternion, limit)
+                             goal_quaternion, self.pose_error, self.base_limit)
 
     def applied(self, base: np.ndarray, residual: np.ndarray) -> np.ndarray:
         """The action a (N, 8) the thrusters fly for the correction a_π ``residual`` on
@@ -312,10 +314,8 @@ class ResidualBase:
             share = np.clip(np.asarray(base) + scale * residual, -1.0, 1.0)
             return task.pwm_to_action(self.pid.allocator.pwm(share * self.wrench_limit))
         if self.spec.space == "twist-limit":
-            position, quaternion, goal_position, goal_quaternion = self.pose
-            nu_d = self.pid.twist_command(position, quaternion, self.nu, goal_position,
-                                          goal_quaternion,
-                                          self.base_limit * 2.0 ** (scale * residual))
+            nu_d = self.pid.outer_loop(self.pose_error, self.nu,
+                                       self.base_limit * 2.0 ** (scale * residual))
         elif self.spec.space == "twist-gain":
             nu_d = np.asarray(base) * self.twist_limit * 2.0 ** (scale * residual)
         else:
@@ -372,10 +372,11 @@ class ResidualBase:
         as they are."""
         fresh = CascadedPID(self.vehicle, self.spec.gains)
         fresh.reset(len(idx))
-        fresh_pose = self._rows(position, quaternion, goal_position, goal_quaternion)
-        fresh_limit = fresh.twist_limit(*fresh_pose)
+        fresh_error = fresh.pose_error_body(
+            *self._rows(position, quaternion, goal_position, goal_quaternion))
+        fresh_limit = fresh.twist_limit_for(fresh_error)
         a = self._entries(fresh, position, quaternion, nu, goal_position, goal_quaternion,
-                          fresh_limit if self.spec.space == "twist-limit" else None)
+                          fresh_error, fresh_limit)
         pid = self.pid
         n = pid.int_outer.shape[0]
         if pid.prev_nu is None:  # no step yet
@@ -386,8 +387,7 @@ class ResidualBase:
         # where a fresh PID's own history stands after its first step).
         pid.prev_nu[idx] = nu
         self.nu[idx] = nu
-        for rows, value in zip(self.pose, fresh_pose, strict=True):
-            rows[idx] = value
+        self.pose_error[idx] = fresh_error
         self.base_limit[idx] = fresh_limit
         self.fade[idx] = self.spec.fade(position, goal_position)
         return a
