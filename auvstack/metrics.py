@@ -25,6 +25,9 @@ import numpy as np
 
 POSITION_BAND_M = 0.25
 ATTITUDE_BAND_RAD = 0.15
+#: Table II's columns, each a field of :class:`EpisodeMetrics`
+TABLE_II_METRICS = ("rmse_x", "rmse_y", "rmse_z", "rmse_theta", "settling_time_s",
+                    "mean_power_w")
 
 
 @dataclass
@@ -40,8 +43,8 @@ class EpisodeMetrics:
     final_attitude_error_rad: np.ndarray
     rmse_position: np.ndarray
 
-    FIELDS = ("rmse_x", "rmse_y", "rmse_z", "rmse_theta", "settling_time_s", "mean_power_w",
-              "energy_j", "final_position_error_m", "final_attitude_error_rad", "rmse_position")
+    FIELDS = (*TABLE_II_METRICS, "energy_j", "final_position_error_m", "final_attitude_error_rad",
+              "rmse_position")
 
     @property
     def settled(self) -> np.ndarray:

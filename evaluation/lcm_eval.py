@@ -34,7 +34,7 @@ from evaluation.rollout import evaluate, fig3_index, paper_grid, rollout
 ROOT = REPO_ROOT
 #: LCM and in-process runs are the same computation; floating-point noise only
 TOLERANCE = 1e-9
-FIELDS = ("rmse_x", "rmse_y", "rmse_z", "rmse_theta", "settling_time_s", "mean_power_w")
+FIELDS = metrics.TABLE_II_METRICS  # compared LCM against in-process
 
 
 def subset(n: int) -> np.ndarray:

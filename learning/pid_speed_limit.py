@@ -18,15 +18,15 @@ import sys
 
 from auvstack.cli import OneLineArgumentParser, run_main
 from auvstack.errors import ConfigError
+from auvstack.metrics import TABLE_II_METRICS
 
-FIELDS = ("rmse_x", "rmse_y", "rmse_z", "rmse_theta", "settling_time_s", "mean_power_w")
 DEFAULT_SCALES = (0.85, 0.7, 0.5)
 
 
 def metric_cells(summary: dict) -> str:
     """Table II's metrics of ``EpisodeMetrics.summary()`` as table cells (W to 1 W)."""
     return " | ".join(f"{summary[f][0]:.3f}" if f != "mean_power_w" else
-                      f"{summary[f][0]:.0f}" for f in FIELDS)
+                      f"{summary[f][0]:.0f}" for f in TABLE_II_METRICS)
 
 
 def speed_limit_table(scales: list[float], gains: str | None = None) -> int:

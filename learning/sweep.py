@@ -52,11 +52,11 @@ from auvstack import RUNS_DIR
 from auvstack.cli import OneLineArgumentParser, run_main
 from auvstack.config import Checker, load_yaml
 from auvstack.errors import ConfigError
+from auvstack.metrics import TABLE_II_METRICS
 from learning import REPO_ROOT
 
 PROTOCOLS = ("grid", "goals", "robustness")
-METRICS = ("rmse_x", "rmse_y", "rmse_z", "rmse_theta", "settling_time_s", "mean_power_w",
-           "settled_fraction")
+METRICS = (*TABLE_II_METRICS, "settled_fraction")
 ROBUSTNESS_COLUMNS = ("settled", "hold m", "hold rad", "t_s", "power")  # robustness.group_metrics
 SHIPPED_DIR = REPO_ROOT / "results" / "sweeps"  # --ship: the tables the docs cite
 BOOTSTRAP_SAMPLES = 10_000

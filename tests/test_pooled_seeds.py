@@ -8,6 +8,7 @@ import pytest
 from scipy import stats
 
 from auvstack.errors import ConfigError
+from auvstack.metrics import TABLE_II_METRICS
 from evaluation.analysis import pooled_seeds
 from learning.sweep import METRICS
 
@@ -41,7 +42,7 @@ def test_the_pool_has_the_moments_and_t_interval_of_all_seeds_together(tmp_path)
     assert (lo, hi) == pytest.approx(expected, rel=1e-12)
     lines = pooled_seeds.report([(tmp_path / "a.csv", "recipe"), (tmp_path / "b.csv", "base")],
                                 "grid")
-    assert len(lines) == 2 + len(pooled_seeds.METRICS) and "(21 seeds)" in lines[-1]
+    assert len(lines) == 2 + len(TABLE_II_METRICS) and "(21 seeds)" in lines[-1]
 
 
 def test_a_missing_table_group_or_pair_is_named(tmp_path):

@@ -24,8 +24,7 @@ from scipy import stats
 
 from auvstack.cli import OneLineArgumentParser, run_main
 from auvstack.errors import ConfigError
-
-METRICS = ("rmse_x", "rmse_y", "rmse_z", "rmse_theta", "settling_time_s", "mean_power_w")
+from auvstack.metrics import TABLE_II_METRICS
 
 
 @dataclass(frozen=True)
@@ -43,8 +42,8 @@ def read_group(table: Path, group: str, protocol: str) -> dict[str, Moments]:
         rows = [r for r in csv.DictReader(f)
                 if r.get("group") == group and r.get("protocol") == protocol]
     found = {r["metric"]: Moments(int(r["seeds"]), float(r["mean"]), float(r["std"]))
-             for r in rows if r["metric"] in METRICS}
-    missing = [m for m in METRICS if m not in found]
+             for r in rows if r["metric"] in TABLE_II_METRICS}
+    missing = [m for m in TABLE_II_METRICS if m not in found]
     if missing:
         raise ConfigError(f"{table}: group {group!r} has no {protocol} row for "
                           f"{', '.join(missing)}")
@@ -83,7 +82,7 @@ def report(pairs: list[tuple[Path, str]], protocol: str) -> list[str]:
     head = [f"{table.stem}:{group}" for table, group in pairs]
     lines = [f"| metric | {' | '.join(head)} | pooled: mean ± std [95 % t interval] |",
              "|---|" + "---|" * (len(pairs) + 1)]
-    for metric in METRICS:
+    for metric in TABLE_II_METRICS:
         parts = [g[metric] for g in groups]
         total = pool(parts)
         lo, hi = t_interval(total)
