@@ -29,9 +29,10 @@ mean, the standard deviation and a 95 % bootstrap interval over seeds of every T
 metric; ``--finished-only`` writes it from the trials finished so far, training nothing,
 and ``--ship`` copies it into ``results/sweeps/NAME.md`` (and ``.csv``).
 ``--adopt TRIAL=POLICY`` (repeatable) makes a policy trained outside the sweep one of its
-trials: a shipped name (``tqc-hp``) or a run folder, trained by that trial's recipe and
-seed (its ``config.yaml`` and ``meta.json`` say so, or it is refused); it is evaluated on
-the sweep's protocols, not trained again. A bad key or value exits 2 with one line.
+trials: a shipped name (``tqc-hp``) or a run folder (a training run's, or another sweep's
+trial), trained by that trial's recipe and seed (its ``meta.json`` says so, or it is
+refused); it is evaluated on the sweep's protocols, not trained again. A bad key or value
+exits 2 with one line.
 """
 
 from __future__ import annotations
@@ -202,6 +203,9 @@ def evaluate_policy(policy_path: Path, protocol: str, vehicle_name: str = "mola"
 # --- a run trained elsewhere, adopted as a trial ---------------------------------------
 
 RUN_ONLY_KEYS = ("name", "torch_threads")  # config keys that name or place a run, not its recipe
+# what an adopted trial's folder receives: the policy and its record, not the run's checkpoint
+# and replay buffer (a shipped policy has no checkpoint; config.yaml only where shipped)
+ADOPTED_FILES = ("policy.safetensors", "meta.json", "progress.csv", "config.yaml")
 
 
 def _flatten(tree: dict, prefix: str = "") -> dict:
@@ -232,7 +236,7 @@ def adopted_run(trial: Trial, policy: str) -> Path:
     if run.is_file():
         run = run.parent
     source = f"--adopt {trial.name}={policy}"
-    for needed in ("policy.safetensors", "config.yaml", "meta.json"):
+    for needed in ("policy.safetensors", "meta.json"):
         if not (run / needed).is_file():
             raise ConfigError(f"{source}: no {needed} in {run} (give a shipped policy name "
                               "or a training run's folder)")
@@ -240,7 +244,9 @@ def adopted_run(trial: Trial, policy: str) -> Path:
     if meta.get("seed") != trial.seed:
         raise ConfigError(f"{source}: {run} was trained with seed {meta.get('seed')}, "
                           f"the trial's seed is {trial.seed}")
-    trained = _flatten(load_yaml(run / "config.yaml"))
+    if not isinstance(meta.get("config"), dict):
+        raise ConfigError(f"{source}: {run / 'meta.json'} has no training config")
+    trained = _flatten(meta["config"])
     recipe = _flatten(load_config(str(trial.base), list(trial.overrides)))
     for key in sorted(set(trained) | set(recipe)):
         if key.split(".")[0] in RUN_ONLY_KEYS:
@@ -253,9 +259,10 @@ def adopted_run(trial: Trial, policy: str) -> Path:
 
 
 def adopt_trial(sweep: Sweep, trial_name: str, policy: str, out: Path, say=print) -> dict:
-    """Evaluate a run trained outside the sweep as its trial ``trial_name``: its files are
-    copied into the trial's folder and ``result.json`` written as a trained trial's, with
-    ``adopted`` naming where it came from. A trial that already finished is left as is."""
+    """Evaluate a run trained outside the sweep as its trial ``trial_name``: its policy and
+    record (``ADOPTED_FILES``) are copied into the trial's folder and ``result.json``
+    written as a trained trial's, with ``adopted`` naming where it came from. A trial that
+    already finished is left as is."""
     trial = next((t for t in sweep.trials if t.name == trial_name), None)
     if trial is None:
         raise ConfigError(f"--adopt {trial_name}={policy}: sweep {sweep.name} has no trial "
@@ -266,11 +273,11 @@ def adopt_trial(sweep: Sweep, trial_name: str, policy: str, out: Path, say=print
         say(f"[sweep {sweep.name}] {trial.name}: done before, not adopted again")
         return json.loads((folder / "result.json").read_text())
     folder.mkdir(parents=True, exist_ok=True)
-    for path in run.iterdir():
-        if path.is_file():
-            shutil.copyfile(path, folder / path.name)
+    for name in ADOPTED_FILES:
+        if (run / name).is_file():
+            shutil.copyfile(run / name, folder / name)
     meta = json.loads((run / "meta.json").read_text())
-    vehicle = load_yaml(run / "config.yaml")["env"].get("vehicle", "mola")
+    vehicle = meta["config"].get("env", {}).get("vehicle", "mola")
     t0 = time.perf_counter()
     result = {"trial": trial.name, "seed": trial.seed, "overrides": list(trial.overrides),
               "adopted": _shown(str(run)), "train_wall_s": meta.get("wall_time_s"),

@@ -194,6 +194,54 @@ def test_adopt_refuses_a_run_of_another_seed_or_recipe_with_one_line(tmp_path, t
     assert not list(out.glob("*/*/result.json"))
 
 
+def _training_run_folder(tmp_path, meta_edit=None):
+    """A training run's layout, as a sweep's trial leaves it: meta.json records the config
+    (no config.yaml), beside the checkpoint and the replay buffer."""
+    import shutil
+
+    run = tmp_path / "other-sweep" / "base-seed1"
+    run.mkdir(parents=True)
+    shipped = ROOT / "controller_node" / "models" / "tqc_hp"
+    shutil.copyfile(shipped / "policy.safetensors", run / "policy.safetensors")
+    meta = json.loads((shipped / "meta.json").read_text())
+    (run / "meta.json").write_text(json.dumps(meta_edit(meta) if meta_edit else meta))
+    for leftover in ("checkpoint.json", "replay_buffer.pkl", "result.json"):
+        (run / leftover).write_text("{}")
+    return run
+
+
+def test_a_training_run_folder_is_adopted_from_its_meta_json_without_its_checkpoint(
+        tmp_path, monkeypatch):
+    import learning.sweep as sweep_module
+
+    run = _training_run_folder(tmp_path)
+    path = write(tmp_path, "name: again\nbase: learning/config/train_tqc_hp.yaml\n"
+                           "seeds: [1]\nprotocols: [robustness]\n")
+    flown = []
+    monkeypatch.setattr(sweep_module, "evaluate_policy", lambda policy, protocol, vehicle:
+                        flown.append((policy.parent.name, protocol, vehicle))
+                        or {"nominal: settled": 1.0})
+    out = tmp_path / "out"
+    assert sweep_module.main([str(path), "--out", str(out), "--finished-only",
+                              "--adopt", f"base-seed1={run}"]) == 0
+    assert flown == [("base-seed1", "robustness", "mola")]
+    folder = out / "again" / "base-seed1"
+    assert sorted(p.name for p in folder.iterdir()) == ["meta.json", "policy.safetensors",
+                                                        "result.json"]
+    assert json.loads((folder / "result.json").read_text())["adopted"] == str(run)
+
+
+def test_adopt_refuses_a_run_whose_meta_json_has_no_config_with_one_line(tmp_path):
+    run = _training_run_folder(tmp_path, lambda meta: {k: v for k, v in meta.items()
+                                                       if k != "config"})
+    path = write(tmp_path, "base: learning/config/train_tqc_hp.yaml\nseeds: [1]\n")
+    r = run_cli("-m", "learning.sweep", str(path), "--out", str(tmp_path / "out"),
+                "--adopt", f"base-seed1={run}", "--finished-only")
+    lines = r.stderr.strip().splitlines()
+    assert r.returncode == 2 and len(lines) == 1, r.stderr
+    assert "meta.json has no training config" in lines[0] and "--adopt" in lines[0]
+
+
 def test_an_adopted_shipped_policy_is_evaluated_as_its_trial_and_not_trained(tmp_path):
     path = write(tmp_path, "name: adopt\nbase: learning/config/train_tqc_hp.yaml\n"
                            "seeds: [1]\nprotocols: [grid]\n")
