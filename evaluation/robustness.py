@@ -154,17 +154,23 @@ def summary_table(results: dict[str, dict[str, dict]], all_cases: list[Case],
     return "\n".join(lines) + "\n"
 
 
-def group_metrics(name: str, vehicle: Vehicle) -> dict[str, float]:
+def group_metrics(name: str, vehicle: Vehicle, say=None) -> dict[str, float]:
     """One controller over every case, reduced per case group to its worst case:
     ``<group>: settled`` (the lowest settled fraction), ``<group>: hold m`` and
     ``<group>: hold rad`` (the largest mean final hold of settled episodes, nan where
     none settled), ``<group>: t_s`` and ``<group>: power`` (the largest mean settling time
     and mean power: the latency groups against ``nominal``). What a sweep reports per
-    seed (``learning.sweep``, protocol ``robustness``)."""
+    seed (``learning.sweep``, protocol ``robustness``); ``say``, if given, gets a line per
+    case flown (the 20 cases take half an hour or more on 2 cores)."""
     power = PowerModel(vehicle.supply_voltage)
     by_group: dict[str, list[dict]] = {}
-    for case in cases(vehicle):
-        by_group.setdefault(case.group, []).append(fly(case, name, power, vehicle))
+    all_cases = cases(vehicle)
+    for i, case in enumerate(all_cases, 1):
+        r = fly(case, name, power, vehicle)
+        by_group.setdefault(case.group, []).append(r)
+        if say:
+            say(f"robustness {i}/{len(all_cases)}: {case.label}: settled "
+                f"{r['settled']}/{r['episodes']}")
     out = {}
     for group, results in by_group.items():
         out[f"{group}: settled"] = min(r["settled"] / r["episodes"] for r in results)

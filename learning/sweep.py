@@ -171,9 +171,10 @@ def run_trial(base: str, overrides: tuple[str, ...], out: str, protocols: tuple[
     return result
 
 
-def evaluate_policy(policy_path: Path, protocol: str, vehicle_name: str = "mola") -> dict:
+def evaluate_policy(policy_path: Path, protocol: str, vehicle_name: str = "mola",
+                    say=None) -> dict:
     """Table II means of one policy on one protocol (``settled_fraction`` of episodes), or
-    for ``robustness`` its worst case per case group."""
+    for ``robustness`` its worst case per case group (``say``: a line per case flown)."""
     from auvstack.vehicle import load_vehicle
     from controller_node.controllers import PolicyController
     from controller_node.policy_export import MLPPolicy
@@ -184,7 +185,7 @@ def evaluate_policy(policy_path: Path, protocol: str, vehicle_name: str = "mola"
     if protocol == "robustness":
         from evaluation.robustness import group_metrics
 
-        return group_metrics(str(policy_path), vehicle)
+        return group_metrics(str(policy_path), vehicle, say)
     power = PowerModel(vehicle.supply_voltage)
     controller = PolicyController(MLPPolicy.load(policy_path), vehicle=vehicle)
     if protocol == "grid":
@@ -283,8 +284,9 @@ def adopt_trial(sweep: Sweep, trial_name: str, policy: str, out: Path, say=print
               "adopted": _shown(str(run)), "train_wall_s": meta.get("wall_time_s"),
               "protocols": {}}
     for protocol in sweep.protocols:
-        result["protocols"][protocol] = evaluate_policy(folder / "policy.safetensors",
-                                                        protocol, vehicle)
+        result["protocols"][protocol] = evaluate_policy(
+            folder / "policy.safetensors", protocol, vehicle,
+            lambda line: say(f"[sweep {sweep.name}] {trial.name}: {line}"))
     result["wall_s"] = round(time.perf_counter() - t0, 1)
     (folder / "result.json").write_text(json.dumps(result, indent=2))
     say(f"[sweep {sweep.name}] {trial.name}: adopted {run}: " + trial_line(result))

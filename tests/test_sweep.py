@@ -153,6 +153,35 @@ def test_the_robustness_protocol_reports_each_case_group_over_seeds(tmp_path):
     assert text.count("| base | current | 2 |") == 1 and "| – | – |" in text  # no t_s, power
 
 
+def test_group_metrics_reduces_each_case_group_to_its_worst_case_and_says_each_case(
+        monkeypatch):
+    import evaluation.robustness as robustness
+    from auvstack.vehicle import load_vehicle
+
+    vehicle = load_vehicle("mola")
+    cases = robustness.cases(vehicle)
+
+    def fly(case, name, power, nominal):  # thruster k failed settles 729 - k episodes
+        failed = case.label.startswith("thruster ")
+        k = int(case.label.split()[1]) if failed else 0
+        return {"settled": 729 - k, "episodes": 729, "final_m": 0.01 * k,
+                "final_rad": 0.002 * k, "settling_time_s": (6.0 + k, 0.0),
+                "mean_power_w": (100.0 + k, 0.0)}
+
+    monkeypatch.setattr(robustness, "fly", fly)
+    lines = []
+    out = robustness.group_metrics("pid", vehicle, lines.append)
+    assert len(lines) == len(cases) == 20
+    assert lines[2] == "robustness 3/20: thruster 1 failed: settled 728/729"
+    assert out["failed thruster: settled"] == pytest.approx(721 / 729)  # thruster 8
+    assert out["failed thruster: hold m"] == pytest.approx(0.08)
+    assert out["failed thruster: t_s"] == 14.0 and out["failed thruster: power"] == 108.0
+    assert out["payload: settled"] == 1.0 and out["current: hold rad"] == 0.0
+    groups = dict.fromkeys(c.group for c in cases)
+    assert set(out) == {f"{g}: {k}" for g in groups
+                        for k in ("settled", "hold m", "hold rad", "t_s", "power")}
+
+
 def test_finished_only_tables_the_finished_trials_and_ship_copies_the_table(tmp_path,
                                                                           monkeypatch):
     import learning.sweep as sweep_module
@@ -218,8 +247,8 @@ def test_a_training_run_folder_is_adopted_from_its_meta_json_without_its_checkpo
     path = write(tmp_path, "name: again\nbase: learning/config/train_tqc_hp.yaml\n"
                            "seeds: [1]\nprotocols: [robustness]\n")
     flown = []
-    monkeypatch.setattr(sweep_module, "evaluate_policy", lambda policy, protocol, vehicle:
-                        flown.append((policy.parent.name, protocol, vehicle))
+    monkeypatch.setattr(sweep_module, "evaluate_policy", lambda policy, protocol, vehicle,
+                        say: flown.append((policy.parent.name, protocol, vehicle))
                         or {"nominal: settled": 1.0})
     out = tmp_path / "out"
     assert sweep_module.main([str(path), "--out", str(out), "--finished-only",
