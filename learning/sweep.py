@@ -227,9 +227,10 @@ def _shown(path: str) -> str:
         return path
 
 
-def adopted_run(trial: Trial, policy: str) -> Path:
-    """The run folder of ``policy`` (a shipped name or a folder), checked to be ``trial``'s
-    recipe and seed: a ConfigError names the first key that differs."""
+def adopted_run(trial: Trial, policy: str) -> tuple[Path, dict]:
+    """The run folder of ``policy`` (a shipped name or a folder) and its ``meta.json``,
+    checked to be ``trial``'s recipe and seed: a ConfigError names the first key that
+    differs."""
     from controller_node.controllers import POLICY_NAMES, shipped_policy_path
     from learning.train import load_config
 
@@ -256,7 +257,7 @@ def adopted_run(trial: Trial, policy: str) -> Path:
             raise ConfigError(f"{source}: {run} was not trained by the trial's recipe: "
                               f"{key} is {trained.get(key, '(unset)')!r}, the trial's "
                               f"{recipe.get(key, '(unset)')!r}")
-    return run
+    return run, meta
 
 
 def adopt_trial(sweep: Sweep, trial_name: str, policy: str, out: Path, say=print) -> dict:
@@ -268,7 +269,7 @@ def adopt_trial(sweep: Sweep, trial_name: str, policy: str, out: Path, say=print
     if trial is None:
         raise ConfigError(f"--adopt {trial_name}={policy}: sweep {sweep.name} has no trial "
                           f"{trial_name} (its trials: {', '.join(t.name for t in sweep.trials)})")
-    run = adopted_run(trial, policy)
+    run, meta = adopted_run(trial, policy)
     folder = out / trial.name
     if (folder / "result.json").is_file():
         say(f"[sweep {sweep.name}] {trial.name}: done before, not adopted again")
@@ -277,7 +278,6 @@ def adopt_trial(sweep: Sweep, trial_name: str, policy: str, out: Path, say=print
     for name in ADOPTED_FILES:
         if (run / name).is_file():
             shutil.copyfile(run / name, folder / name)
-    meta = json.loads((run / "meta.json").read_text())
     vehicle = meta["config"].get("env", {}).get("vehicle", "mola")
     t0 = time.perf_counter()
     result = {"trial": trial.name, "seed": trial.seed, "overrides": list(trial.overrides),
