@@ -56,16 +56,22 @@ class PIDController:
     name = "PID"
     accepts_tilted_goals = True  # the cascade's errors are in the body frame at any goal
 
-    def __init__(self, vehicle: Vehicle, gains_path=None, allocation: str = "least-squares"):
-        """The cascade with ``gains_path``, by default the vehicle's own tuned gains, and
-        its wrench allocated by ``allocation`` (:data:`~controller_node.allocation.ALLOCATIONS`)."""
+    def __init__(self, vehicle: Vehicle, gains_path=None, allocation: str = "least-squares",
+                 twist_limit_scale: float = 1.0):
+        """The cascade with ``gains_path``, by default the vehicle's own tuned gains, its
+        outer loop's output limit ν_max × ``twist_limit_scale``
+        (:meth:`~controller_node.pid.PIDGains.with_twist_limit`), and its wrench allocated
+        by ``allocation`` (:data:`~controller_node.allocation.ALLOCATIONS`)."""
         if gains_path is None:
             gains_path = tuned_gains_path(vehicle.name)
             if not gains_path.is_file():
                 raise ConfigError(f"no tuned PID gains for {vehicle.name}: make tune-pid "
                                   f"VEHICLE=... && make ship-gains VEHICLE=..., or pass a "
                                   f"gains .yaml as the controller", source=str(gains_path))
-        self.pid = CascadedPID(vehicle, load_gains(gains_path), allocation=allocation)
+        gains = load_gains(gains_path)
+        if twist_limit_scale != 1.0:
+            gains = gains.with_twist_limit(twist_limit_scale)
+        self.pid = CascadedPID(vehicle, gains, allocation=allocation)
 
     def reset(self, n: int) -> None:
         self.pid.reset(n)
@@ -167,14 +173,34 @@ def nominal_model_warning(policy: MLPPolicy, name: str, vehicle: Vehicle) -> str
             f"(docs/results.md, robustness); {instead}")
 
 
+def split_gains_spec(spec: str, what: str = "controller") -> tuple[str, float | None]:
+    """A gains file at a ν_max scale, ``GAINS.yaml:SCALE`` (a slower or faster PID of the
+    same gains, :meth:`~controller_node.pid.PIDGains.with_twist_limit`): the file and the
+    scale; any other ``spec`` as it is, with None. A scale that is not a number in (0, 3]
+    is a ConfigError that names ``what``."""
+    path, sep, scale = spec.rpartition(":")
+    if not sep or Path(path).suffix not in (".yaml", ".yml"):
+        return spec, None
+    try:
+        s = float(scale)
+    except ValueError:
+        s = float("nan")
+    if not 0 < s <= 3:
+        raise ConfigError(f"{what} '{spec}': use GAINS.yaml:SCALE with SCALE in (0, 3], "
+                          f"e.g. learning/config/pid_demo_soft.yaml:0.75")
+    return path, s
+
+
 def load_controller(spec: str, vehicle: Vehicle, allow_vehicle_mismatch: bool = False,
                     allocation: str = "least-squares") -> Controller:
     """``pid``, a name in :data:`POLICY_NAMES` (the vehicle's own shipped policy,
-    :func:`shipped_policy_path`), a policy ``PATH.safetensors`` or a gains ``PATH.yaml``.
-    A policy trained for another vehicle than ``vehicle`` is refused (:func:`check_vehicle`).
+    :func:`shipped_policy_path`), a policy ``PATH.safetensors``, a gains ``PATH.yaml`` or
+    one at a ν_max scale, ``PATH.yaml:SCALE`` (:func:`split_gains_spec`). A policy
+    trained for another vehicle than ``vehicle`` is refused (:func:`check_vehicle`).
     ``allocation`` is the PID's (a policy commands each thruster's PWM itself)."""
     check_allocation(allocation)
-    is_pid = spec == "pid" or Path(spec).suffix in (".yaml", ".yml")
+    gains_file, twist_limit_scale = split_gains_spec(spec)
+    is_pid = spec == "pid" or Path(gains_file).suffix in (".yaml", ".yml")
     if allocation != "least-squares" and not is_pid:
         raise ConfigError(f"allocation '{allocation}' is the PID's: controller '{spec}' "
                           f"commands each thruster's PWM itself (a wrench residual flies "
@@ -191,6 +217,8 @@ def load_controller(spec: str, vehicle: Vehicle, allow_vehicle_mismatch: bool = 
         policy = MLPPolicy.load(path)
         check_vehicle(policy, str(path), vehicle, allow_vehicle_mismatch)
         return PolicyController(policy, spec.upper(), vehicle)
+    if twist_limit_scale is not None:
+        return PIDController(vehicle, Path(gains_file), allocation, twist_limit_scale)
     p = Path(spec)
     if p.suffix == ".safetensors":
         policy = MLPPolicy.load(p)
@@ -201,5 +229,5 @@ def load_controller(spec: str, vehicle: Vehicle, allow_vehicle_mismatch: bool = 
     if p.suffix == ".zip":
         raise ConfigError("SB3 .zip models unpickle code; export a weights-only "
                           ".safetensors policy (controller_node.policy_export)", source=spec)
-    raise ConfigError(f"unknown controller '{spec}': use pid, {', '.join(POLICY_NAMES)} "
-                      "or a .safetensors / .yaml path")
+    raise ConfigError(f"unknown controller '{spec}': use pid, {', '.join(POLICY_NAMES)}, "
+                      "a .safetensors or .yaml path, or GAINS.yaml:SCALE")

@@ -45,7 +45,12 @@ from auvstack.cli import OneLineArgumentParser, run_main
 from auvstack.errors import ConfigError
 from auvstack.vehicle import load_vehicle
 from controller_node.allocation import ALLOCATIONS
-from controller_node.controllers import POLICY_NAMES, PIDController, load_controller
+from controller_node.controllers import (
+    POLICY_NAMES,
+    PIDController,
+    load_controller,
+    split_gains_spec,
+)
 from controller_node.pid import TUNED_GAINS, load_gains
 from evaluation.rollout import evaluate, paper_grid, rollout
 from power_monitor.model import PowerModel
@@ -83,9 +88,7 @@ def fly(job: tuple) -> dict:
     vehicle, power = _vehicle_and_power()
     if job[0] == "pid":
         _, path, scale, allocation = job
-        c = PIDController(vehicle, path, allocation)
-        c.pid.gains = load_gains(path).with_twist_limit(scale)
-        return point(c, vehicle, power)
+        return point(PIDController(vehicle, path, allocation, scale), vehicle, power)
     return point(load_controller(job[1], vehicle), vehicle, power)
 
 
@@ -238,12 +241,8 @@ def parse_pids(text: str) -> list[tuple[Path, float]]:
     checked now (a ConfigError names it) so that a bad one fails before any flight."""
     pids = []
     for item in (t.strip() for t in text.split(",") if t.strip()):
-        path, _, scale = item.rpartition(":")
-        try:
-            s = float(scale)
-        except ValueError:
-            s = float("nan")
-        if not path or not 0 < s <= 3:
+        path, s = split_gains_spec(item, "--pids")
+        if s is None:
             raise ConfigError(f"--pids '{item}': use GAINS.yaml:SCALE with SCALE in (0, 3], "
                               f"e.g. learning/config/pid_demo_soft.yaml:0.75")
         resolved = Path(path) if Path(path).is_absolute() else REPO_ROOT / path

@@ -89,10 +89,12 @@ def cases(vehicle: Vehicle) -> list[Case]:
     return out
 
 
-def fly(case: Case, name: str, power: PowerModel, nominal: Vehicle) -> dict:
-    """The controller as built for the ``nominal`` vehicle, flying the case's plant."""
+def fly(case: Case, name: str, power: PowerModel, nominal: Vehicle,
+        allocation: str = "least-squares") -> dict:
+    """The controller as built for the ``nominal`` vehicle (a PID's wrench allocated by
+    ``allocation``), flying the case's plant."""
     grid = vehicle_grid(nominal)
-    controller = load_controller(name, nominal)
+    controller = load_controller(name, nominal, allocation=allocation)
     if case.compensated_delay_s:
         controller = DelayCompensated(controller, nominal, case.compensated_delay_s)
     if case.dead_reckoning:

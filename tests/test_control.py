@@ -77,6 +77,26 @@ def test_an_unknown_allocation_and_an_allocation_for_a_policy_are_refused(mola):
     assert "t200_15v.yaml" in str(err.value)
 
 
+def test_a_gains_file_at_a_scale_is_that_pid_with_its_twist_limit_scaled(mola):
+    """``GAINS.yaml:SCALE`` (the front's ``--pids``, a residual's base flown alone) is the
+    file's PID with ν_max × SCALE and nothing else changed; a bad scale names the spec."""
+    from auvstack.errors import ConfigError
+    from controller_node.controllers import load_controller
+
+    path = "learning/config/pid_demo_soft_graded.yaml"
+    plain = load_controller(path, mola).pid.gains
+    scaled = load_controller(f"{path}:0.75", mola, allocation="min-power").pid
+    np.testing.assert_array_equal(scaled.gains.outer.output_limit,
+                                  0.75 * plain.outer.output_limit)
+    np.testing.assert_array_equal(scaled.gains.as_vector(), plain.as_vector())
+    assert scaled.gains.graded_limit == plain.graded_limit
+    assert scaled.allocator.method == "min-power"
+    for bad in ("9", "0", "fast", ""):
+        with pytest.raises(ConfigError, match=f"controller '{path}:{bad}': use "
+                                              f"GAINS.yaml:SCALE with SCALE in"):
+            load_controller(f"{path}:{bad}", mola)
+
+
 def test_pwm_inversion_round_trips_through_the_thrust_curve():
     table = load_table(16)
     inv = ThrustInverse.from_table(table)

@@ -94,6 +94,17 @@ def test_the_latency_analysis_refuses_a_bad_fixed_compensation_in_one_line(value
     assert "--fixed must lie in 0-0.05 s" in lines[0]
 
 
+@pytest.mark.parametrize("argv, named", [
+    (["--allocation", "cheapest"], "--allocation"),
+    (["learning/config/pid_demo_soft_graded.yaml:4"], "GAINS.yaml:SCALE"),
+])
+def test_the_latency_analysis_refuses_a_bad_allocation_or_scale_in_one_line(argv, named):
+    r = run_cli("evaluation/analysis/latency.py", *argv)
+    lines = r.stderr.strip().splitlines()
+    assert r.returncode == 2 and len(lines) == 1, r.stderr
+    assert named in lines[0]
+
+
 def test_the_largest_rmse_change_is_the_largest_in_size_and_keeps_its_sign():
     from evaluation.analysis.latency import largest_rmse_change
 

@@ -1,11 +1,12 @@
 """Actuation latency on the 729 grid, with and without the controller's delay compensation.
 
     python evaluation/analysis/latency.py [CONTROLLER ...] [--vehicle mola|bluerov2_heavy]
-                       [--fixed SECONDS]
+                       [--fixed SECONDS] [--allocation least-squares|min-power]
                        (default: pid tqc-hp tqc-ea tqc-hp-robust tqc-ea-robust)
 
 CONTROLLER is anything ``python -m evaluation --controllers`` takes: pid, a shipped
-policy's name, a PID gains .yaml or a policy .safetensors (a training run's, say). Each
+policy's name, a PID gains .yaml, one at a ν_max scale (``GAINS.yaml:SCALE``, a residual
+policy's base flown alone) or a policy .safetensors (a training run's, say). Each
 flies the robustness protocol's latency cases (``evaluation.robustness``: 20-30 and
 40-50 ms, uniform jitter), as it is and compensating the mean delay
 (``controller_node.delay_compensation``, ``controller_node --compensate-delay``), and
@@ -28,6 +29,7 @@ from pathlib import Path
 
 from auvstack.cli import OneLineArgumentParser, run_main
 from auvstack.vehicle import load_vehicle
+from controller_node.allocation import ALLOCATIONS
 from controller_node.delay_compensation import check_delay
 from evaluation.robustness import Case, cases, fly
 from evaluation.rollout import Latency
@@ -41,26 +43,29 @@ FIXED_LATENCIES = {"0 ms": None, "0-10 ms": Latency(0.0, 0.010),
                    "20-30 ms": Latency(0.020, 0.010), "40-50 ms": Latency(0.040, 0.010)}
 
 
-def latency_runs(name: str, vehicle_name: str = "mola") -> list[dict]:
-    """The robustness metrics of controller ``name`` in each case of :data:`GROUPS`, on
-    the vehicle's grid."""
+def latency_runs(name: str, vehicle_name: str = "mola",
+                 allocation: str = "least-squares") -> list[dict]:
+    """The robustness metrics of controller ``name`` (a PID's wrench allocated by
+    ``allocation``) in each case of :data:`GROUPS`, on the vehicle's grid."""
     vehicle = load_vehicle(vehicle_name)
     power = PowerModel(vehicle.supply_voltage)
     by_group = {c.group: c for c in cases(vehicle)}
-    return [fly(by_group[g], name, power, vehicle) for g in GROUPS]
+    return [fly(by_group[g], name, power, vehicle, allocation) for g in GROUPS]
 
 
 def fixed_compensation_runs(name: str, compensated_delay_s: float,
-                            vehicle_name: str = "mola") -> list[dict]:
+                            vehicle_name: str = "mola",
+                            allocation: str = "least-squares") -> list[dict]:
     """Controller ``name`` uncompensated without latency, then compensating
     ``compensated_delay_s`` at each latency of :data:`FIXED_LATENCIES`."""
     vehicle = load_vehicle(vehicle_name)
     power = PowerModel(vehicle.supply_voltage)
     nominal = next(c for c in cases(vehicle) if c.group == "nominal")
-    runs = [fly(nominal, name, power, vehicle)]
+    runs = [fly(nominal, name, power, vehicle, allocation)]
     for label, latency in FIXED_LATENCIES.items():
         runs.append(fly(Case(label, vehicle, latency=latency,
-                             compensated_delay_s=compensated_delay_s), name, power, vehicle))
+                             compensated_delay_s=compensated_delay_s), name, power, vehicle,
+                        allocation))
     return runs
 
 
@@ -93,10 +98,14 @@ def main(argv: list[str] | None = None) -> int:
     p = OneLineArgumentParser(prog="latency", description=__doc__.split("\n\n")[0])
     p.add_argument("controllers", nargs="*",
                    default=["pid", "tqc-hp", "tqc-ea", "tqc-hp-robust", "tqc-ea-robust"],
-                   help="pid, a shipped policy's name, or a gains / policy path")
+                   help="pid, a shipped policy's name, a gains / policy path, or "
+                        "GAINS.yaml:SCALE (the gains at ν_max × SCALE)")
     p.add_argument("--vehicle", default="mola", help="mola, bluerov2_heavy or PATH.yaml")
     p.add_argument("--fixed", type=float, default=None, metavar="SECONDS",
                    help="compensate this one delay at every latency (0-0.05 s)")
+    p.add_argument("--allocation", default="least-squares", choices=ALLOCATIONS,
+                   help="how each PID allocates its wrench (default least-squares; a "
+                        "policy's is its own)")
     args = p.parse_args(argv)
     if args.fixed is not None:
         try:
@@ -108,14 +117,14 @@ def main(argv: list[str] | None = None) -> int:
         columns = [f"{COLUMNS[0]}: t_s, power"] + [f"{c}: t_s / power" for c in COLUMNS[1:]]
 
         def runs(name):
-            return latency_runs(name, args.vehicle)
+            return latency_runs(name, args.vehicle, args.allocation)
     else:
         ms = f"{1e3 * args.fixed:g} ms"
         columns = ["uncompensated, 0 ms: t_s, power"] + [
             f"{c}, compensating {ms}: t_s / power" for c in FIXED_LATENCIES] + list(ERROR_COLUMNS)
 
         def runs(name):
-            return fixed_compensation_runs(name, args.fixed, args.vehicle)
+            return fixed_compensation_runs(name, args.fixed, args.vehicle, args.allocation)
 
     def body():
         print("| controller | " + " | ".join(columns) + " | settled, case by case |")
