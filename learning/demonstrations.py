@@ -170,9 +170,8 @@ def demonstrator(vehicle, twist_limit_scale: float = 1.0,
                  gains_path: str | Path | None = None) -> PIDController:
     """The cascaded PID with the gains of ``gains_path`` (default the vehicle's tuned
     ones), its outer-loop output limit ν_max × ``twist_limit_scale``."""
-    controller = PIDController(vehicle, ROOT / (gains_path or tuned_gains_path(vehicle.name)))
-    controller.pid.gains = controller.pid.gains.with_twist_limit(twist_limit_scale)
-    return controller
+    return PIDController(vehicle, ROOT / (gains_path or tuned_gains_path(vehicle.name)),
+                         twist_limit_scale=twist_limit_scale)
 
 
 def collect(env_config: EnvConfig, n_envs: int, episodes_per_env: int, seed: int,
