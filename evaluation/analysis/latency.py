@@ -104,8 +104,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--fixed", type=float, default=None, metavar="SECONDS",
                    help="compensate this one delay at every latency (0-0.05 s)")
     p.add_argument("--allocation", default="least-squares", choices=ALLOCATIONS,
-                   help="how each PID allocates its wrench (default least-squares; a "
-                        "policy's is its own)")
+                   help="how each PID allocates its wrench (default least-squares; "
+                        "min-power takes PIDs only, a policy commands its own PWM)")
     args = p.parse_args(argv)
     if args.fixed is not None:
         try:
