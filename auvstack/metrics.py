@@ -64,12 +64,20 @@ class EpisodeMetrics:
         return out
 
 
+def outside_bands(pos_err_norm: np.ndarray, theta: np.ndarray,
+                  position_band: float = POSITION_BAND_M,
+                  attitude_band: float = ATTITUDE_BAND_RAD) -> np.ndarray:
+    """True where a sample lies outside either settling band (‖e_p‖ > 0.25 m or
+    θ > 0.15 rad), elementwise: what t_s waits out."""
+    return ~((pos_err_norm <= position_band) & (theta <= attitude_band))
+
+
 def last_outside_index(pos_err_norm: np.ndarray, theta: np.ndarray,
                        position_band: float = POSITION_BAND_M,
                        attitude_band: float = ATTITUDE_BAND_RAD) -> np.ndarray:
     """Per episode, the index of the last sample outside either band (-1: never outside);
     inputs (K, N)."""
-    outside = ~((pos_err_norm <= position_band) & (theta <= attitude_band))
+    outside = outside_bands(pos_err_norm, theta, position_band, attitude_band)
     K = outside.shape[0]
     return np.where(outside.any(axis=0), K - 1 - np.argmax(outside[::-1], axis=0), -1)
 

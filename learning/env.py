@@ -17,7 +17,7 @@ import gymnasium as gym
 import numpy as np
 from stable_baselines3.common.vec_env import VecEnv
 
-from auvstack import CONTROL_PERIOD_S, DEFAULT_GOAL_POSITION, EPISODE_STEPS, dynamics
+from auvstack import CONTROL_PERIOD_S, DEFAULT_GOAL_POSITION, EPISODE_STEPS, dynamics, metrics
 from auvstack.errors import ConfigError
 from auvstack.t200 import PWM_MAX
 from auvstack.vehicle import Vehicle, load_vehicle
@@ -66,6 +66,11 @@ class EnvConfig:
     #: 'paper' (eq. 5) or 'metric' (eq. 5 in Table II's units: squared errors, the
     #: thrusters' watts; task.reward_metric); the α are ``reward_weights`` or Table I's.
     reward_form: str = "paper"
+    #: c >= 0: each step outside the settling bands (auvstack.metrics.outside_bands:
+    #: ‖e_p‖ > 0.25 m or θ > 0.15 rad) also adds −c to the reward (before
+    #: ``reward_scale``), a price on every step t_s waits out that eq. 5's errors, small
+    #: near the band, hardly charge. 0: eq. 5 alone.
+    band_penalty: float = 0.0
     start_distribution: str = "wide"  # 'paper' or 'wide' (task.START_DISTRIBUTIONS)
     episode_steps: int = EPISODE_STEPS
     domain_randomization: bool = False
@@ -158,6 +163,9 @@ class EnvConfig:
         if self.critic_observation not in CRITIC_OBSERVATIONS:
             raise ValueError(f"critic_observation '{self.critic_observation}' unknown; choose "
                              f"{list(CRITIC_OBSERVATIONS)}")
+        if not _is_number(self.band_penalty) or not 0.0 <= self.band_penalty < np.inf:
+            raise ValueError(f"band_penalty must be a finite number >= 0, got "
+                             f"{self.band_penalty!r}")
         if self.episode_steps < 1 or self.reward_scale <= 0:
             raise ValueError("episode_steps must be >= 1 and reward_scale > 0")
         r = self.randomization
@@ -392,7 +400,11 @@ class AUVBatch:
             self.power.watts(pwm).sum(axis=-1) / self.full_power_w
         self.reward_terms = task.reward_terms(self.config.reward_form, e_p, e_theta, action,
                                               self.prev_action, fraction)
-        r = self.config.reward_scale * (self.reward_terms @ self.alpha)
+        r = self.reward_terms @ self.alpha
+        if self.config.band_penalty:
+            r = r - self.config.band_penalty * metrics.outside_bands(
+                np.linalg.norm(e_p, axis=-1), np.linalg.norm(e_theta, axis=-1))
+        r = self.config.reward_scale * r
         self.prev_action = action
         if self.base is not None:  # the base PID's command for the next step
             s = self.state

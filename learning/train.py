@@ -55,7 +55,8 @@ _OPTIONAL = {"top_quantiles_to_drop_per_net", "n_quantiles", "n_critics", "ent_c
              "normalize_observations", "demonstrations", "n_steps", "target_entropy"}
 _ENV_KEYS = {"reward", "reward_scale", "start_distribution", "domain_randomization", "vehicle",
              "actuation_delay_s", "latency", "observation", "randomization",
-             "critic_observation", "reward_weights", "reward_form", "residual"}
+             "critic_observation", "reward_weights", "reward_form", "residual",
+             "band_penalty"}
 
 
 def merged(base: dict, override: dict) -> dict:

@@ -32,6 +32,9 @@ from power_monitor.model import PowerModel
     ("env.reward_weights=[-4, -4, 3, -1.8, -1, 0]", "env.reward_weights"),
     ("env.reward_weights=fast", "env.reward_weights"),
     ("env.reward_form=squared", "env.reward_form"),
+    ("env.band_penalty=-1", "env.band_penalty"),
+    ("env.band_penalty=.nan", "env.band_penalty"),
+    ("env.band_penalty=often", "env.band_penalty"),
     ("env.residual={gains: learning/config/none.yaml, scale: 0.5}", "env.residual"),
     ("env.residual={gains: learning/config/pid_demo_hp.yaml, scale: 3}", "env.residual"),
     ("env.residual={gains: learning/config/pid_demo_hp.yaml}", "env.residual"),
@@ -99,6 +102,33 @@ def test_the_metric_reward_form_scores_squared_errors_and_the_power_models_watts
     r2, _ = double.step(np.clip(2 * action, -1, 1))
     unclipped = np.abs(action).max(axis=1) < 0.5
     assert unclipped.sum() == 4 and np.all(r2[unclipped] < 2 * r[unclipped])
+
+
+def test_the_band_penalty_charges_each_step_outside_the_settling_bands_and_only_those():
+    """env.band_penalty=c: the reward is eq. 5's − c × reward_scale where ‖e_p‖ > 0.25 m or
+    θ > 0.15 rad (the bands t_s waits out), eq. 5's exactly inside both."""
+    n = 6
+    rewards = []
+    for c in (0.0, 2.0):
+        batch = AUVBatch(n, EnvConfig(reward="tqc-ea", band_penalty=c, reward_scale=0.1),
+                         seed=4)
+        batch.reset_indices(np.arange(n))
+        # three starts inside both bands, one outside each band alone, one outside both
+        offsets = np.array([[0.0, 0.0, 0.0], [0.1, -0.1, 0.05], [0.0, 0.0, -0.15],
+                            [0.4, 0.0, 0.0], [0.0, 0.0, 0.0], [1.0, 1.0, 0.0]])
+        tilt = np.array([0.0, 0.05, 0.0, 0.0, 0.4, 0.4])  # roll, rad
+        q = np.stack([np.sin(tilt / 2), 0 * tilt, 0 * tilt, np.cos(tilt / 2)], axis=-1)  # x y z w
+        state = batch.state
+        state.x[:, 0:3] = batch.goal + offsets
+        state.x[:, 3:7] = q
+        state.x[:, 7:] = 0.0
+        r, _ = batch.step(np.zeros((n, task.ACT_DIM)))
+        rewards.append(r)
+    e_p, e_theta = task.pose_error(batch.state.position, batch.state.quaternion, batch.goal,
+                                   task.GOAL_QUATERNION)
+    outside = (np.linalg.norm(e_p, axis=-1) > 0.25) | (np.linalg.norm(e_theta, axis=-1) > 0.15)
+    np.testing.assert_array_equal(outside, [False, False, False, True, True, True])
+    np.testing.assert_allclose(rewards[1] - rewards[0], -0.1 * 2.0 * outside, atol=1e-6)
 
 
 def test_latency_and_a_per_step_delay_together_exit_2_naming_latency():
