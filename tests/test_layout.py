@@ -53,7 +53,7 @@ CLIS = ["sim_node.__main__", "controller_node.__main__", "power_monitor.__main__
         "evaluation.__main__", "evaluation.goals", "evaluation.lcm_eval", "evaluation.front",
         "evaluation.ship_results", "evaluation.fig2", "evaluation.analysis.reward_terms",
         "evaluation.analysis.thrust_envelope", "evaluation.analysis.fig3_start",
-        "evaluation.analysis.latency",
+        "evaluation.analysis.latency", "evaluation.analysis.base_scale",
         "learning.pid_demonstrator", "learning.pid_speed_limit"]
 
 
