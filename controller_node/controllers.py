@@ -15,7 +15,7 @@ from auvstack.errors import ConfigError
 from auvstack.vehicle import Vehicle
 from controller_node import task
 from controller_node.allocation import check_allocation
-from controller_node.pid import CascadedPID, load_gains, tuned_gains_path
+from controller_node.pid import MAX_TWIST_LIMIT_SCALE, CascadedPID, load_gains, tuned_gains_path
 from controller_node.policy_export import MLPPolicy
 from controller_node.residual import ResidualBase
 
@@ -185,8 +185,9 @@ def split_gains_spec(spec: str, what: str = "controller") -> tuple[str, float | 
         s = float(scale)
     except ValueError:
         s = float("nan")
-    if not 0 < s <= 3:
-        raise ConfigError(f"{what} '{spec}': use GAINS.yaml:SCALE with SCALE in (0, 3], "
+    if not 0 < s <= MAX_TWIST_LIMIT_SCALE:
+        raise ConfigError(f"{what} '{spec}': use GAINS.yaml:SCALE with SCALE in "
+                          f"(0, {MAX_TWIST_LIMIT_SCALE:g}], "
                           f"e.g. learning/config/pid_demo_soft.yaml:0.75")
     return path, s
 

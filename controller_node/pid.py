@@ -111,6 +111,11 @@ class GradedLimit:
                 "per_axis": bool(self.per_axis), "dofs": list(self.dofs)}
 
 
+#: The largest ν_max scale (:meth:`PIDGains.with_twist_limit`) a command line takes:
+#: ``GAINS.yaml:SCALE``, ``make front --scales``, ``base_scale.py --factor``.
+MAX_TWIST_LIMIT_SCALE = 3.0
+
+
 @dataclass(frozen=True)
 class PIDGains:
     outer: LoopGains

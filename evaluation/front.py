@@ -51,7 +51,7 @@ from controller_node.controllers import (
     load_controller,
     split_gains_spec,
 )
-from controller_node.pid import TUNED_GAINS, load_gains
+from controller_node.pid import MAX_TWIST_LIMIT_SCALE, TUNED_GAINS, load_gains
 from evaluation.rollout import evaluate, paper_grid, rollout
 from power_monitor.model import PowerModel
 
@@ -179,8 +179,10 @@ def main(argv=None) -> int:
             scales = [float(s) for s in text.split(",") if s.strip()]
         except ValueError:
             raise ConfigError(f"{flag} '{text}': expected numbers") from None
-        if (not scales and not allow_empty) or any(not 0 < s <= 3 for s in scales):
-            raise ConfigError(f"{flag} '{text}': each must lie in (0, 3]")
+        if (not scales and not allow_empty) or any(not 0 < s <= MAX_TWIST_LIMIT_SCALE
+                                                    for s in scales):
+            raise ConfigError(f"{flag} '{text}': each must lie in "
+                              f"(0, {MAX_TWIST_LIMIT_SCALE:g}]")
         return scales
 
     def body():

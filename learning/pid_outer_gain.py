@@ -19,7 +19,7 @@ import sys
 
 from auvstack.vehicle import load_vehicle
 from controller_node.controllers import PIDController
-from controller_node.pid import TUNED_GAINS, PIDGains, load_gains
+from controller_node.pid import MAX_TWIST_LIMIT_SCALE, TUNED_GAINS, PIDGains, load_gains
 from evaluation.front import FIVE, STIFF_GAINS, point
 from learning.pid_demonstrator import stiff_gains
 from power_monitor.model import PowerModel
@@ -33,8 +33,9 @@ def parse_member(text: str) -> tuple[float, float]:
         scale, kp = (float(v) for v in text.split(":"))
     except ValueError:
         raise SystemExit(f"pid_outer_gain: member '{text}': use SCALE:KP, e.g. 0.75:0.75") from None
-    if not (0 < scale <= 3 and kp > 0):
-        raise SystemExit(f"pid_outer_gain: member '{text}': SCALE must lie in (0, 3] and KP be > 0")
+    if not (0 < scale <= MAX_TWIST_LIMIT_SCALE and kp > 0):
+        raise SystemExit(f"pid_outer_gain: member '{text}': SCALE must lie in "
+                         f"(0, {MAX_TWIST_LIMIT_SCALE:g}] and KP be > 0")
     return scale, kp
 
 

@@ -1,6 +1,7 @@
 """evaluation/analysis/base_scale.py: a residual policy flown on its base at another ν_max."""
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -15,7 +16,7 @@ from tests.test_learned_limit import policy_file
 def test_the_copy_flies_the_same_network_on_the_base_at_the_scaled_limit(tmp_path):
     source = tmp_path / "trial" / "policy.safetensors"
     source.parent.mkdir()
-    source.write_bytes(open(policy_file(tmp_path, "twist-limit"), "rb").read())
+    source.write_bytes(Path(policy_file(tmp_path, "twist-limit")).read_bytes())
     assert base_scale.main([str(source), "--factor", "0.6/0.75",
                             "--out", str(tmp_path / "out")]) == 0
     before, after = MLPPolicy.load(source), MLPPolicy.load(tmp_path / "out" / "trial.safetensors")

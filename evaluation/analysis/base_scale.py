@@ -21,21 +21,20 @@ from pathlib import Path
 
 from auvstack.cli import OneLineArgumentParser, run_main
 from auvstack.errors import ConfigError
+from controller_node.pid import MAX_TWIST_LIMIT_SCALE
 from controller_node.policy_export import MLPPolicy, restamp
-
-MAX_FACTOR = 3.0  # the bound GAINS.yaml:SCALE takes (controller_node.controllers)
 
 
 def parse_factor(text: str) -> float:
-    """``A`` or ``A/B``, a ratio of ν_max scales, in (0, 3]."""
+    """``A`` or ``A/B``, a ratio of ν_max scales, in (0, MAX_TWIST_LIMIT_SCALE]."""
     top, sep, bottom = text.partition("/")
     try:
         factor = float(top) / float(bottom) if sep else float(top)
     except (ValueError, ZeroDivisionError):
         factor = float("nan")
-    if not 0 < factor <= MAX_FACTOR:
-        raise ConfigError(f"--factor '{text}': give a ν_max ratio in (0, {MAX_FACTOR:g}], "
-                          f"e.g. 0.74/0.75")
+    if not 0 < factor <= MAX_TWIST_LIMIT_SCALE:
+        raise ConfigError(f"--factor '{text}': give a ν_max ratio in "
+                          f"(0, {MAX_TWIST_LIMIT_SCALE:g}], e.g. 0.74/0.75")
     return factor
 
 
@@ -52,8 +51,9 @@ def rescaled(policy_path: Path, factor: float, out_dir: Path) -> Path:
                           f"scale (controller_node.residual)")
     spec = replace(policy.residual, gains=policy.residual.gains.with_twist_limit(factor))
     metadata = dict(policy.metadata, residual=spec.to_dict())
-    metadata["name"] = f"{metadata.get('name', label(policy_path))} base ν_max ×{factor:.4g}"
-    return restamp(policy_path, out_dir / f"{label(policy_path)}.safetensors", metadata)
+    trial = label(policy_path)
+    metadata["name"] = f"{metadata.get('name', trial)} base ν_max ×{factor:.4g}"
+    return restamp(policy_path, out_dir / f"{trial}.safetensors", metadata)
 
 
 def main(argv: list[str]) -> int:
