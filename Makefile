@@ -1,5 +1,5 @@
 # The verbs a user types. Every target installs what it needs into .venv first.
-#   make run-sim [CONTROLLER=pid|tqc-hp|tqc-ea|tqc-hp-robust|tqc-ea-robust] [VEHICLE=mola|bluerov2_heavy] [ISOLATE=1]
+#   make run-sim [CONTROLLER=pid|tqc-hp|tqc-ea|tqc-hp-robust|tqc-ea-robust|tqc-ea-front] [VEHICLE=mola|bluerov2_heavy] [ISOLATE=1]
 #   make run-mission MISSION=missions/survey.yaml [CONTROLLER=...] [ARGS=--lockstep]
 #   make test [ISOLATE=1]
 # Runs, evaluations and trainings write into the git-ignored runs/; `make ship-results`
@@ -122,10 +122,10 @@ ship-sweep: $(STAMP)
 	@test -n "$(SWEEP)" || (echo "make ship-sweep: give SWEEP=sweeps/FILE.yaml" >&2; exit 2)
 	$(PY) -m learning.sweep "$(SWEEP)" --finished-only --ship $(ARGS)
 
-# POLICY=hp|ea|hp_robust|ea_robust: copy the finished run of learning/config/train_tqc_<POLICY>.yaml
+# POLICY=hp|ea|hp_robust|ea_robust|ea_front: copy the finished run of learning/config/train_tqc_<POLICY>.yaml
 # (runs/<its name>, or ARGS=--out RUN_DIR) into controller_node/models/
 ship-policy: $(STAMP)
-	@test -n "$(POLICY)" || (echo "make ship-policy: give POLICY=hp, ea, hp_robust or ea_robust" >&2; exit 2)
+	@test -n "$(POLICY)" || (echo "make ship-policy: give POLICY=hp, ea, hp_robust, ea_robust or ea_front" >&2; exit 2)
 	$(PY) -m learning.train --config learning/config/train_tqc_$(POLICY)$(RECIPE_SUFFIX).yaml --ship $(ARGS)
 
 # The paper's Fig. 2: SAC and TD3 on the from-scratch TQC-HP run's (v2) env, reward, seed

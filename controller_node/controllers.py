@@ -20,9 +20,10 @@ from controller_node.policy_export import MLPPolicy
 from controller_node.residual import ResidualBase
 
 MODELS_DIR = Path(__file__).resolve().parent / "models"  # package data: in every install
-#: The paper's two policies, and two trained for model mismatch as residuals on a PID
-#: (docs/training.md, "Residual policies").
-POLICY_NAMES = ("tqc-hp", "tqc-ea", "tqc-hp-robust", "tqc-ea-robust")
+#: The paper's two policies, two trained for model mismatch as residuals on a PID
+#: (docs/training.md, "Residual policies") and TQC-EA beyond the PID family's
+#: power-accuracy front, a residual on a graded PID (docs/training.md, "Towards the front").
+POLICY_NAMES = ("tqc-hp", "tqc-ea", "tqc-hp-robust", "tqc-ea-robust", "tqc-ea-front")
 
 
 def shipped_policy_path(name: str, vehicle_name: str = "mola") -> Path:
@@ -157,11 +158,14 @@ def nominal_model_warning(policy: MLPPolicy, name: str, vehicle: Vehicle) -> str
     """The warning for flying a policy that was trained on its vehicle's nominal model
     alone (its recorded config has ``env.domain_randomization`` off) on a real vehicle,
     whose payload, trim, thrusters and water never equal the YAML; None for a policy
-    trained on a randomised model, or one that records no config. MOLA's ``tqc-hp`` and
+    trained on a randomised model, a residual policy (its base PID's integral action
+    holds the goal under mismatch) or one that records no config. MOLA's ``tqc-hp`` and
     ``tqc-ea`` settle in 86 % and 36 % of the randomised-model grid
-    (``results/robustness.md``); ``tqc-hp-robust`` and ``tqc-ea-robust`` in ≥ 99 %."""
+    (``results/robustness.md``); ``tqc-hp-robust`` and ``tqc-ea-robust`` in ≥ 99 %, and
+    ``tqc-ea-front``, a residual trained on the nominal model, in every case."""
     env = policy.metadata.get("config", {}).get("env")
-    if not isinstance(env, dict) or env.get("domain_randomization"):
+    if not isinstance(env, dict) or env.get("domain_randomization") \
+            or policy.residual is not None:
         return None
     robust = f"{name}-robust"
     if robust in POLICY_NAMES and shipped_policy_path(robust, vehicle.name).exists():

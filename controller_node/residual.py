@@ -86,7 +86,7 @@ vehicle runtime rebuilds the same controller from the policy file alone.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -156,6 +156,14 @@ class ResidualSpec:
         if self.space == "pwm":
             return np.ones(self.action_dim)
         return np.array([1.0 if n in self.dofs else 0.0 for n in DOF_NAMES])
+
+    def with_base_twist_limit(self, factor: float) -> ResidualSpec:
+        """The same correction on its base PID with the outer loop's output limit
+        ν_max × ``factor`` of the one it was trained on
+        (:meth:`~controller_node.pid.PIDGains.with_twist_limit`; a graded limit's schedule
+        scales with it): the family's lever along the power-accuracy front, with the
+        network unchanged."""
+        return replace(self, gains=self.gains.with_twist_limit(factor))
 
     def to_dict(self) -> dict:
         out = {"gains": self.gains.to_dict(), "scale": float(self.scale)}

@@ -4,7 +4,8 @@
 
 The family: the tuned gains and the attitude-stiff gains (TQC-HP's demonstrator), each
 with its outer loop's output limit ν_max × scale (``PIDGains.with_twist_limit``). Every
-member and every shipped policy flies the 729 grid; ``front.md`` lists mean power,
+member and every shipped policy that flies the family's allocation (``shipped_flying``)
+flies the 729 grid; ``front.md`` lists mean power,
 ‖e_p‖ RMSE, the per-axis RMSEs, θ and t_s, and says for each policy which PIDs it is
 beyond: drawing no more power than that PID and better in all five of x, y, z, θ and
 t_s. ``front.png`` plots power against ‖e_p‖ RMSE and against t_s.
@@ -92,6 +93,20 @@ def fly(job: tuple) -> dict:
     return point(load_controller(job[1], vehicle), vehicle, power)
 
 
+def shipped_flying(allocation: str) -> list[str]:
+    """MOLA's shipped policies whose thrusters fly ``allocation``: a wrench or twist residual
+    flies the allocation its file records; any other policy commands each PWM itself and
+    is judged against the least-squares family, as the paper's policies are."""
+    from controller_node.controllers import shipped_policy_path
+    from controller_node.policy_export import MLPPolicy
+
+    def flies(name: str) -> str:
+        residual = MLPPolicy.load(shipped_policy_path(name)).residual
+        return residual.allocation if residual is not None else "least-squares"
+
+    return [name for name in POLICY_NAMES if flies(name) == allocation]
+
+
 def policy_label(spec: str) -> str:
     """A shipped policy's name as Table II writes it; a trained run's ``policy.safetensors``
     as its sweep and trial folders (``residual-wrench-ea/base-seed1``); another file as
@@ -156,9 +171,9 @@ def main(argv=None) -> int:
     p = OneLineArgumentParser(prog="evaluation.front", description=__doc__.split("\n\n")[0])
     p.add_argument("--scales", default=",".join(str(s) for s in DEFAULT_SCALES),
                    help="ν_max scales, comma-separated (default 0.4 to 1.2 by 0.1)")
-    p.add_argument("--policies", default=",".join(POLICY_NAMES),
+    p.add_argument("--policies", default=None,
                    help="policies to place on the front: shipped names or policy files "
-                        "(default: every shipped policy)")
+                        "(default: every shipped policy that flies the family's allocation)")
     p.add_argument("--min-power-scales", default=None,
                    help="ν_max scales of the tuned gains with the min-power allocation, "
                         "judged against the least-squares family (default 0.73,0.83; '' "
@@ -210,6 +225,8 @@ def main(argv=None) -> int:
         for path, s in parse_pids(args.pids):
             jobs.append(("outside", f"PID {path.stem} ×{s:g}{suffix}",
                          ("pid", path, s, args.family_allocation)))
+        if args.policies is None:
+            args.policies = ",".join(shipped_flying(args.family_allocation))
         for spec in (n for n in args.policies.split(",") if n):
             load_controller(spec, _vehicle_and_power()[0])  # a bad one fails before any flight
             jobs.append(("policies", policy_label(spec), ("policy", spec)))

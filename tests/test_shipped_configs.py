@@ -63,7 +63,11 @@ SHIPPED_ROWS = [("learning/config/train_tqc_hp.yaml", "tqc-hp",
                 ("learning/config/train_tqc_hp_robust.yaml", "tqc-hp-robust",
                  "results/ablation/residual_hp.yaml"),
                 ("learning/config/train_tqc_ea_robust.yaml", "tqc-ea-robust",
-                 "results/ablation/residual_ea.yaml")]
+                 "results/ablation/residual_ea.yaml"),
+                ("learning/config/train_tqc_ea_front.yaml", "tqc-ea-front",
+                 "results/ablation/residual_soft_graded_twist_limit_xy_energy_ea.yaml")]
+# What a shipped recipe adds to its row: the seed shipped, the base's scale at flight.
+SHIPPED_EXTRAS = {"tqc-ea-front": {"seed": 16, "ship_base_twist_limit_scale": 0.735}}
 
 
 @pytest.mark.parametrize(("recipe", "name", "row"), SHIPPED_ROWS, ids=lambda v: str(v))
@@ -73,4 +77,9 @@ def test_a_shipped_recipe_is_the_ablation_row_it_came_from(recipe, name, row):
     shipped, ablation_row = load_config(recipe), load_config(row)
     assert shipped.pop("name") == name
     ablation_row.pop("name")
+    extras = SHIPPED_EXTRAS.get(name, {})
+    for key, value in extras.items():
+        assert shipped.pop(key) == value
+    if "seed" in extras:  # the seed shipped, not the row's
+        shipped["seed"] = ablation_row["seed"]
     assert shipped == ablation_row

@@ -78,6 +78,10 @@ def test_a_policy_trained_on_the_nominal_model_alone_is_flagged_and_a_robust_one
         assert warning and "nominal model only" in warning and f"{name}-robust" in warning
         assert nominal_model_warning(MLPPolicy.load(SHIPPED_POLICIES[f"{name}-robust"]),
                                      f"{name}-robust", MOLA) is None
+    # A residual on a PID holds the goal with the PID's integral action, randomised or not.
+    front = MLPPolicy.load(SHIPPED_POLICIES["tqc-ea-front"])
+    assert not front.metadata["config"]["env"]["domain_randomization"]
+    assert nominal_model_warning(front, "tqc-ea-front", MOLA) is None
     # The BlueROV2 Heavy ships no robust policy: the warning points to the PID instead.
     bluerov_hp = MLPPolicy.load(shipped_policy_path("tqc-hp", BLUEROV.name))
     assert "the PID" in nominal_model_warning(bluerov_hp, "tqc-hp", BLUEROV)

@@ -16,7 +16,6 @@ the copies beside that family.
 from __future__ import annotations
 
 import sys
-from dataclasses import replace
 from pathlib import Path
 
 from auvstack.cli import OneLineArgumentParser, run_main
@@ -49,8 +48,8 @@ def rescaled(policy_path: Path, factor: float, out_dir: Path) -> Path:
     if policy.residual is None:
         raise ConfigError(f"{policy_path}: not a residual policy, it has no base PID to "
                           f"scale (controller_node.residual)")
-    spec = replace(policy.residual, gains=policy.residual.gains.with_twist_limit(factor))
-    metadata = dict(policy.metadata, residual=spec.to_dict())
+    metadata = dict(policy.metadata,
+                    residual=policy.residual.with_base_twist_limit(factor).to_dict())
     trial = label(policy_path)
     metadata["name"] = f"{metadata.get('name', trial)} base ν_max ×{factor:.4g}"
     return restamp(policy_path, out_dir / f"{trial}.safetensors", metadata)

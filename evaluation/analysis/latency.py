@@ -2,7 +2,7 @@
 
     python evaluation/analysis/latency.py [CONTROLLER ...] [--vehicle mola|bluerov2_heavy]
                        [--fixed SECONDS] [--allocation least-squares|min-power]
-                       (default: pid tqc-hp tqc-ea tqc-hp-robust tqc-ea-robust)
+                       (default: pid and every shipped policy)
 
 CONTROLLER is anything ``python -m evaluation --controllers`` takes: pid, a shipped
 policy's name, a PID gains .yaml, one at a ν_max scale (``GAINS.yaml:SCALE``, a residual
@@ -30,6 +30,7 @@ from pathlib import Path
 from auvstack.cli import OneLineArgumentParser, run_main
 from auvstack.vehicle import load_vehicle
 from controller_node.allocation import ALLOCATIONS
+from controller_node.controllers import POLICY_NAMES
 from controller_node.delay_compensation import check_delay
 from evaluation.robustness import Case, cases, fly
 from evaluation.rollout import Latency
@@ -97,7 +98,7 @@ def row(label: str, runs: list[dict], with_error_columns: bool = False) -> str:
 def main(argv: list[str] | None = None) -> int:
     p = OneLineArgumentParser(prog="latency", description=__doc__.split("\n\n")[0])
     p.add_argument("controllers", nargs="*",
-                   default=["pid", "tqc-hp", "tqc-ea", "tqc-hp-robust", "tqc-ea-robust"],
+                   default=["pid", *POLICY_NAMES],
                    help="pid, a shipped policy's name, a gains / policy path, or "
                         "GAINS.yaml:SCALE (the gains at ν_max × SCALE)")
     p.add_argument("--vehicle", default="mola", help="mola, bluerov2_heavy or PATH.yaml")

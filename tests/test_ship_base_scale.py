@@ -1,0 +1,77 @@
+"""``ship_base_twist_limit_scale``: a residual policy shipped to fly its base PID at another
+ν_max scale than it was trained on (tqc-ea-front), the network unchanged."""
+
+import json
+
+import numpy as np
+import pytest
+import yaml
+
+from auvstack.errors import ConfigError
+from controller_node.controllers import SHIPPED_POLICIES
+from controller_node.policy_export import MLPPolicy
+from learning import train
+
+ROBUST_EA = SHIPPED_POLICIES["tqc-ea-robust"].parent  # a residual run folder, trained at × 0.7
+
+
+def recipe(tmp_path, **keys) -> str:
+    path = tmp_path / "recipe.yaml"
+    path.write_text(yaml.safe_dump({"base": "learning/config/train_tqc_ea_robust.yaml",
+                                    "name": "tqc-ea-rebased", **keys}))
+    return str(path)
+
+
+def test_the_shipped_copy_flies_the_same_network_on_the_base_at_that_scale(tmp_path,
+                                                                          monkeypatch):
+    monkeypatch.setattr(train, "MODELS_DIR", tmp_path / "models")
+    config = recipe(tmp_path, ship_base_twist_limit_scale=0.35)
+    assert train.main(["--config", config, "--out", str(ROBUST_EA), "--ship"]) == 0
+    dest = tmp_path / "models" / "tqc_ea_rebased"
+    meta = json.loads((dest / "meta.json").read_text())
+    shipped, run = MLPPolicy.load(dest / "policy.safetensors"), MLPPolicy.load(ROBUST_EA /
+                                                                               "policy.safetensors")
+    assert shipped.metadata == meta  # the file's own record says what meta.json says
+    assert meta["config"]["ship_base_twist_limit_scale"] == 0.35
+    assert yaml.safe_load((dest / "config.yaml").read_text())["ship_base_twist_limit_scale"] == 0.35
+    assert meta["config"]["env"]["residual"]["twist_limit_scale"] == 0.7  # what it trained on
+    np.testing.assert_allclose(shipped.residual.gains.outer.output_limit,
+                               run.residual.gains.outer.output_limit * 0.5, rtol=1e-12)
+    np.testing.assert_array_equal(shipped.residual.gains.inner.kp, run.residual.gains.inner.kp)
+    for (w0, b0), (w1, b1) in zip(run.layers, shipped.layers, strict=True):
+        np.testing.assert_array_equal(w0, w1)
+        np.testing.assert_array_equal(b0, b1)
+
+
+def test_the_shipped_front_policy_is_its_recipes_seed_on_the_base_at_0735():
+    from controller_node.pid import load_gains
+
+    front = MLPPolicy.load(SHIPPED_POLICIES["tqc-ea-front"])
+    cfg = train.load_config("learning/config/train_tqc_ea_front.yaml")
+    assert front.metadata["seed"] == cfg["seed"]
+    assert front.metadata["config"]["ship_base_twist_limit_scale"] == \
+        cfg["ship_base_twist_limit_scale"] == 0.735
+    assert cfg["env"]["residual"]["twist_limit_scale"] == 0.75  # what it trained on
+    np.testing.assert_allclose(front.residual.gains.outer.output_limit,
+                               load_gains(cfg["env"]["residual"]["gains"]).outer.output_limit
+                               * 0.735, rtol=1e-12)
+
+
+@pytest.mark.parametrize(("value", "says"), [(0, "must be"), (3.5, "must be in (0, 3]"),
+                                             ("fast", "number")])
+def test_a_bad_scale_is_exit_2_in_one_line_naming_the_key(tmp_path, capsys, value, says):
+    config = recipe(tmp_path, ship_base_twist_limit_scale=value)
+    assert train.main(["--config", config, "--out", str(ROBUST_EA), "--ship"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and "ship_base_twist_limit_scale" in err and says in err, err
+
+
+def test_a_policy_without_a_base_is_refused(tmp_path, capsys):
+    path = tmp_path / "recipe.yaml"
+    path.write_text(yaml.safe_dump({"base": "learning/config/train_tqc_hp.yaml",
+                                    "ship_base_twist_limit_scale": 0.7}))
+    with pytest.raises(ConfigError, match="ship_base_twist_limit_scale.*needs env.residual"):
+        train.load_config(str(path))
+    run = SHIPPED_POLICIES["tqc-hp"].parent
+    with pytest.raises(ConfigError, match="not a residual policy"):
+        train.ship(run, tmp_path / "models", base_twist_limit_scale=0.7)
