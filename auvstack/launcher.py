@@ -269,9 +269,10 @@ def add_stack_arguments(parser) -> None:
     parser.add_argument("--prefix", default="MOLA", help="channel prefix (default MOLA)")
     parser.add_argument("--foxglove", action="store_true",
                         help="also serve the run to Foxglove on ws://localhost:8765")
-    parser.add_argument("--compensate-delay", type=float, default=0.0, metavar="SECONDS",
+    parser.add_argument("--compensate-delay", default="auto", metavar="SECONDS",
                         help="the controller predicts the state this far ahead, the measured "
-                             "sensors-to-thrusters latency (0-0.05; default 0: off)")
+                             "sensors-to-thrusters latency (0-0.05; 0: off; auto, the "
+                             "default: the delay a policy records, else off)")
     parser.add_argument("--allocation", choices=["least-squares", "min-power"],
                         default="least-squares",
                         help="the PID's thrust allocation (default least-squares; min-power: "
@@ -284,7 +285,7 @@ def launch_stack(launch_file: str, assignments: list[str], args) -> int:
     :func:`add_stack_arguments`, recording every channel; returns the launch's exit code."""
     argv = [str(ROOT / "launch" / launch_file), *assignments,
             f"controller:={args.controller}", f"vehicle:={args.vehicle}",
-            f"compensate_delay:={args.compensate_delay:g}", f"allocation:={args.allocation}",
+            f"compensate_delay:={args.compensate_delay}", f"allocation:={args.allocation}",
             "--log", "--prefix", args.prefix]
     if args.lcm_url:
         argv += ["--lcm-url", args.lcm_url]

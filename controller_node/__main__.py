@@ -19,6 +19,29 @@ from controller_node.allocation import ALLOCATIONS
 PROG = "controller_node"
 
 
+AUTO = "auto"  # --compensate-delay: the delay the policy records, else none
+
+
+def requested_delay(text: str) -> float | None:
+    """``--compensate-delay``: None for ``auto``, else the delay in seconds, checked (a
+    ConfigError in one line)."""
+    if text == AUTO:
+        return None
+    try:
+        delay = float(text)
+    except ValueError:
+        raise ConfigError(f"--compensate-delay '{text}': give seconds (0-0.05) or auto") \
+            from None
+    if delay == 0:
+        return 0.0
+    from controller_node.delay_compensation import check_delay
+
+    try:
+        return check_delay(delay, "--compensate-delay")
+    except ValueError as err:
+        raise ConfigError(str(err)) from None
+
+
 def main(argv=None) -> int:
     p = OneLineArgumentParser(prog=PROG, description=__doc__)
     add_lcm_arguments(p)
@@ -45,9 +68,10 @@ def main(argv=None) -> int:
                    help="refuse a GOAL deeper than this, m (default 100)")
     p.add_argument("--allow-vehicle-mismatch", action="store_true",
                    help="fly a policy trained for another vehicle (a warning, not a refusal)")
-    p.add_argument("--compensate-delay", type=float, default=0.0, metavar="SECONDS",
+    p.add_argument("--compensate-delay", default=AUTO, metavar="SECONDS",
                    help="the sensors-to-thrusters latency, at most 0.05: the controller acts "
-                        "on the state predicted this far ahead (default 0: off)")
+                        "on the state predicted this far ahead; 0: off; auto (default): the "
+                        "delay a policy records it flies with (tqc-ea-front: 0.035), else 0")
     add_auth_argument(p)
     args = p.parse_args(argv)
 
@@ -56,7 +80,11 @@ def main(argv=None) -> int:
         from auvstack import auth, lcmio
         from auvstack.vehicle import load_vehicle
         from auvstack.workspace import Workspace
-        from controller_node.controllers import load_controller, nominal_model_warning
+        from controller_node.controllers import (
+            load_controller,
+            nominal_model_warning,
+            recorded_delay,
+        )
         from controller_node.node import ControllerNode
 
         if args.stale_timeout <= 0:
@@ -66,18 +94,15 @@ def main(argv=None) -> int:
         except ValueError as err:
             raise ConfigError(str(err)) from None
         fix = parse_numbers(args.initial_fix, 3, "--initial-fix", "x,y,z")
-        delay = 0.0
-        if args.compensate_delay != 0:  # the model (numba) loads only when it is needed
-            from controller_node.delay_compensation import DelayCompensated, check_delay
-
-            try:
-                delay = check_delay(args.compensate_delay, "--compensate-delay")
-            except ValueError as err:
-                raise ConfigError(str(err)) from None
+        requested = requested_delay(args.compensate_delay)
         vehicle = load_vehicle(args.vehicle)
         controller = load_controller(args.controller, vehicle, args.allow_vehicle_mismatch,
                                      args.allocation)
-        if delay > 0:
+        policy = getattr(controller, "policy", None)  # which file flies, for a policy
+        delay = recorded_delay(policy) if requested is None else requested
+        if delay > 0:  # the model (numba) loads only when it is needed
+            from controller_node.delay_compensation import DelayCompensated
+
             controller = DelayCompensated(controller, vehicle, delay)
         key = auth.key_from_args(args.auth_key)
         lc = lcmio.open_lcm(args.lcm_url, PROG)
@@ -89,7 +114,6 @@ def main(argv=None) -> int:
 
         signal.signal(signal.SIGTERM, stop)
         signal.signal(signal.SIGINT, stop)
-        policy = getattr(controller, "policy", None)  # which file flies, for a policy
         source = f" ({Path(policy.source).parent.name})" if policy is not None else ""
         # Dead reckoning is a vehicle's navigation (the hardware launch's): there the
         # model never equals the YAML.
@@ -98,6 +122,8 @@ def main(argv=None) -> int:
         if warning:
             sys.stderr.write(f"warning: {warning}\n")
         compensation = f", compensating {1e3 * delay:g} ms of delay" if delay else ""
+        if delay and requested is None:
+            compensation += " (the policy's own)"
         if args.allocation != "least-squares":
             compensation += f", {args.allocation} allocation"
         sys.stderr.write(f"{PROG}: {args.controller}{source} on {vehicle.name}, clock "

@@ -36,6 +36,23 @@ def shipped_policy_path(name: str, vehicle_name: str = "mola") -> Path:
 
 
 SHIPPED_POLICIES = {name: shipped_policy_path(name) for name in POLICY_NAMES}  # MOLA's
+#: A policy's metadata key: the sensors-to-thrusters delay (s) it is to fly compensating,
+#: where its base chatters under an uncompensated one (``ship_compensate_delay_s``).
+COMPENSATE_DELAY_KEY = "compensate_delay_s"
+
+
+def recorded_delay(policy: MLPPolicy | None) -> float:
+    """The delay ``policy`` records it flies compensating (:data:`COMPENSATE_DELAY_KEY`),
+    0 for one that records none or for a PID (None); a bad value is a ConfigError naming
+    the file."""
+    if policy is None or COMPENSATE_DELAY_KEY not in policy.metadata:
+        return 0.0
+    from controller_node.delay_compensation import check_delay
+
+    try:
+        return check_delay(policy.metadata[COMPENSATE_DELAY_KEY], COMPENSATE_DELAY_KEY)
+    except (TypeError, ValueError) as err:
+        raise ConfigError(str(err), source=policy.source) from None
 
 
 class Controller(Protocol):

@@ -6,7 +6,7 @@ arguments:
   noise: "on"
   vehicle: mola
   allocation: least-squares  # the PID's: least-squares or min-power (the same wrench on the fewest watts)
-  compensate_delay: 0    # s: the sensors-to-thrusters latency the controller predicts over (0: off)
+  compensate_delay: auto # s: the sensors-to-thrusters latency the controller predicts over (0: off; auto: the policy's own, else off)
 processes:
   - name: sim
     command: ["{python}", "-m", "sim_node", "--vehicle", "{vehicle}", "--noise", "{noise}", "--clock", "{clock}"]

@@ -16,7 +16,9 @@ the observation; its frozen statistics travel in the exported policy), ``init_fr
 ``target_entropy`` (TQC/SAC's automatic-α target, default -8), ``demonstrations`` (seed
 TQC with the tuned PID's flights: :mod:`learning.demonstrations`; its wall time
 is the run's), ``ship_base_twist_limit_scale`` (a residual policy's shipped copy flies its
-base PID's ν_max at this scale, not the one it was trained on: :func:`ship`). A
+base PID's ν_max at this scale, not the one it was trained on: :func:`ship`),
+``ship_compensate_delay_s`` (the delay the shipped copy flies compensating unless
+controller_node is told otherwise, ``--compensate-delay auto``). A
 weights-only snapshot of the actor is written at every checkpoint to ``snapshots/``
 (``python -m learning.curve``).
 """
@@ -40,7 +42,12 @@ from auvstack.cli import OneLineArgumentParser, run_main
 from auvstack.config import Checker, load_yaml
 from auvstack.errors import ConfigError
 from controller_node import policy_export
-from controller_node.controllers import MODELS_DIR, POLICY_NAMES, shipped_policy_path
+from controller_node.controllers import (
+    COMPENSATE_DELAY_KEY,
+    MODELS_DIR,
+    POLICY_NAMES,
+    shipped_policy_path,
+)
 from controller_node.pid import MAX_TWIST_LIMIT_SCALE
 from learning import REPO_ROOT as ROOT
 from learning.env import AUVVecEnv, EnvConfig
@@ -56,7 +63,9 @@ _KEYS = {"name", "algo", "seed", "n_envs", "total_env_steps", "gradient_steps", 
 _OPTIONAL = {"top_quantiles_to_drop_per_net", "n_quantiles", "n_critics", "ent_coef",
              "action_noise_std", "max_wall_time_s", "init_from", "learning_rate_final",
              "normalize_observations", "demonstrations", "n_steps", "target_entropy",
-             "ship_base_twist_limit_scale"}
+             "ship_base_twist_limit_scale", "ship_compensate_delay_s"}
+# What a shipped copy flies with that training does not use (``ship``).
+SHIP_KEYS = ("ship_base_twist_limit_scale", "ship_compensate_delay_s")
 _ENV_KEYS = {"reward", "reward_scale", "start_distribution", "domain_randomization", "vehicle",
              "actuation_delay_s", "latency", "observation", "randomization",
              "critic_observation", "reward_weights", "reward_form", "residual",
@@ -198,6 +207,14 @@ def load_config(path: str, overrides: list[str] = ()) -> dict:
         if "residual" not in raw["env"]:
             c.fail("ship_base_twist_limit_scale", "needs env.residual: only a residual "
                    "policy has a base PID")
+    if "ship_compensate_delay_s" in raw:
+        from controller_node.delay_compensation import check_delay
+
+        try:
+            check_delay(c.number(raw["ship_compensate_delay_s"], "ship_compensate_delay_s"),
+                        "it")
+        except ValueError as err:
+            c.fail("ship_compensate_delay_s", str(err))
     return raw
 
 
@@ -633,17 +650,19 @@ def snapshot_gradient_steps(cfg: dict, steps: int) -> int:
 
 def ship(run_dir: Path, models_dir: Path | None = None, name: str | None = None,
          snapshot: int | None = None, cfg: dict | None = None,
-         base_twist_limit_scale: float | None = None) -> Path:
+         flight: dict | None = None) -> Path:
     """Copy a finished run's weights-only policy, metadata, config and curve into the
     shipped policies (``models_dir``, by default controller_node/models/);
     ``name`` ships it as another policy (e.g. a fine-tuning stage as ``tqc-ea``), keeping
     the run's own name in meta.json as ``run_name``. ``snapshot`` (env steps) ships the
     run's snapshot from that checkpoint instead, as if training had stopped there; ``cfg``
     (the run's configuration) is then required, as the run may not have finished.
-    ``base_twist_limit_scale`` ships a residual policy flying its base PID's ν_max at that
-    scale instead of the run's ``env.residual.twist_limit_scale``
-    (:meth:`~controller_node.residual.ResidualSpec.with_base_twist_limit`): the network is
-    the run's, and the shipped config records the scale as ``ship_base_twist_limit_scale``."""
+    ``flight`` holds the recipe's :data:`SHIP_KEYS`, recorded in the shipped config:
+    ``ship_base_twist_limit_scale`` ships a residual policy flying its base PID's ν_max at
+    that scale instead of the run's ``env.residual.twist_limit_scale``
+    (:meth:`~controller_node.residual.ResidualSpec.with_base_twist_limit`), the network the
+    run's; ``ship_compensate_delay_s`` records the delay it flies compensating
+    (``controller_node.controllers.COMPENSATE_DELAY_KEY``)."""
     import shutil
 
     if snapshot is None:
@@ -666,9 +685,9 @@ def ship(run_dir: Path, models_dir: Path | None = None, name: str | None = None,
     if renamed:
         meta = {**meta, "run_name": meta["name"], "name": name,
                 "config": {**meta["config"], "name": name}}
-    rebased = base_twist_limit_scale is not None
-    if rebased:
-        meta = rebased_meta(meta, policy_src, base_twist_limit_scale)
+    flight = {k: v for k, v in (flight or {}).items() if k in SHIP_KEYS}
+    if flight:
+        meta = flown_meta(meta, policy_src, flight)
     folder = meta["name"].replace("-", "_")
     if meta["name"] in POLICY_NAMES:  # a shipped policy's name: the run's vehicle's folder
         from auvstack.vehicle import load_vehicle
@@ -677,7 +696,7 @@ def ship(run_dir: Path, models_dir: Path | None = None, name: str | None = None,
         folder = shipped_policy_path(meta["name"], vehicle).parent.name
     dest = (models_dir or MODELS_DIR) / folder
     dest.mkdir(parents=True, exist_ok=True)
-    if renamed or rebased or snapshot is not None:  # the file's record says what meta.json says
+    if renamed or flight or snapshot is not None:  # the file's record says what meta.json says
         policy_export.restamp(policy_src, dest / "policy.safetensors", meta)
     else:
         shutil.copy2(policy_src, dest / "policy.safetensors")
@@ -692,17 +711,21 @@ def ship(run_dir: Path, models_dir: Path | None = None, name: str | None = None,
     return dest
 
 
-def rebased_meta(meta: dict, policy_src: Path, base_twist_limit_scale: float) -> dict:
-    """``meta`` for the run's residual policy flown on its base at ν_max ×
-    ``base_twist_limit_scale`` (:func:`ship`)."""
-    policy = policy_export.MLPPolicy.load(policy_src)
-    if policy.residual is None:
-        raise ConfigError("ship_base_twist_limit_scale: the run's policy is not a residual "
-                          "policy, it has no base PID to scale", source=str(policy_src))
-    trained = float(meta["config"]["env"]["residual"].get("twist_limit_scale", 1.0))
-    spec = policy.residual.with_base_twist_limit(base_twist_limit_scale / trained)
-    return {**meta, "residual": spec.to_dict(),
-            "config": {**meta["config"], "ship_base_twist_limit_scale": base_twist_limit_scale}}
+def flown_meta(meta: dict, policy_src: Path, flight: dict) -> dict:
+    """``meta`` for the run's policy as ``flight`` (:data:`SHIP_KEYS`) ships it (:func:`ship`)."""
+    meta = {**meta, "config": {**meta["config"], **flight}}
+    if "ship_base_twist_limit_scale" in flight:
+        policy = policy_export.MLPPolicy.load(policy_src)
+        if policy.residual is None:
+            raise ConfigError("ship_base_twist_limit_scale: the run's policy is not a "
+                              "residual policy, it has no base PID to scale",
+                              source=str(policy_src))
+        trained = float(meta["config"]["env"]["residual"].get("twist_limit_scale", 1.0))
+        scale = flight["ship_base_twist_limit_scale"]
+        meta["residual"] = policy.residual.with_base_twist_limit(scale / trained).to_dict()
+    if "ship_compensate_delay_s" in flight:
+        meta[COMPENSATE_DELAY_KEY] = flight["ship_compensate_delay_s"]
+    return meta
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -738,18 +761,17 @@ def main(argv: list[str] | None = None) -> int:
         if args.ship + args.ship_checkpoint + (args.ship_snapshot is not None) > 1:
             raise ConfigError("--ship, --ship-checkpoint and --ship-snapshot: choose one")
         ship_name = args.ship_as or cfg["name"]  # a sweep's trial ships as its recipe's policy
-        rebase = cfg.get("ship_base_twist_limit_scale")
+        flight = {k: cfg[k] for k in SHIP_KEYS if k in cfg}
         if args.ship:
-            print(f"shipped to {ship(out, name=ship_name, base_twist_limit_scale=rebase)}")
+            print(f"shipped to {ship(out, name=ship_name, flight=flight)}")
             return 0
         if args.ship_checkpoint:
             export_checkpoint(cfg, out)
-            dest = ship(out, name=ship_name, base_twist_limit_scale=rebase)
-            print(f"shipped checkpoint to {dest}")
+            print(f"shipped checkpoint to {ship(out, name=ship_name, flight=flight)}")
             return 0
         if args.ship_snapshot is not None:
             dest = ship(out, name=ship_name, snapshot=args.ship_snapshot, cfg=cfg,
-                        base_twist_limit_scale=rebase)
+                        flight=flight)
             print(f"shipped the snapshot at {args.ship_snapshot} env steps to {dest}")
             return 0
         train(cfg, out, args.resume)

@@ -78,12 +78,36 @@ def test_a_delay_outside_one_control_period_is_refused(value):
         check_delay(value)
 
 
-@pytest.mark.parametrize("value", ["-0.01", "0.2", "nan"])
-def test_controller_node_refuses_a_bad_compensated_delay_in_one_line(value):
+@pytest.mark.parametrize(("value", "says"), [("-0.01", "must lie in 0-0.05 s"),
+                                             ("0.2", "must lie in 0-0.05 s"),
+                                             ("nan", "must lie in 0-0.05 s"),
+                                             ("soon", "give seconds (0-0.05) or auto")])
+def test_controller_node_refuses_a_bad_compensated_delay_in_one_line(value, says):
     r = run_cli("-m", "controller_node", "--compensate-delay", value)
     lines = r.stderr.strip().splitlines()
     assert r.returncode == 2 and len(lines) == 1, r.stderr
-    assert "--compensate-delay must lie in 0-0.05 s" in lines[0]
+    assert "--compensate-delay" in lines[0] and says in lines[0]
+
+
+def _start_line(procs, *flags) -> str:
+    node = procs.python("-m", "controller_node", *flags, "--lcm-url", "memq://")
+    for line in node.stderr:  # up to the node's start line, or its exit
+        if line.startswith("controller_node: ") or "error" in line:
+            break
+    node.kill()
+    return line
+
+
+def test_a_policy_that_records_its_delay_flies_compensating_it_unless_told(procs):
+    """tqc-ea-front records 35 ms (its base chatters without): controller_node's default,
+    ``auto``, compensates it; a number given overrides it; a PID records none."""
+    assert "compensating 35 ms of delay (the policy's own)" in _start_line(
+        procs, "--controller", "tqc-ea-front")
+    assert "compensating" not in _start_line(procs, "--controller", "tqc-ea-front",
+                                             "--compensate-delay", "0")
+    assert "compensating 20 ms of delay," in _start_line(
+        procs, "--controller", "tqc-ea-front", "--compensate-delay", "0.02")
+    assert "compensating" not in _start_line(procs, "--controller", "pid")
 
 
 @pytest.mark.parametrize("value", ["-0.01", "0.2", "nan"])

@@ -1,5 +1,6 @@
 """``ship_base_twist_limit_scale``: a residual policy shipped to fly its base PID at another
-ν_max scale than it was trained on (tqc-ea-front), the network unchanged."""
+ν_max scale than it was trained on (tqc-ea-front), the network unchanged;
+``ship_compensate_delay_s``: the delay it records it flies compensating."""
 
 import json
 
@@ -8,7 +9,7 @@ import pytest
 import yaml
 
 from auvstack.errors import ConfigError
-from controller_node.controllers import SHIPPED_POLICIES
+from controller_node.controllers import SHIPPED_POLICIES, recorded_delay
 from controller_node.policy_export import MLPPolicy
 from learning import train
 
@@ -25,7 +26,7 @@ def recipe(tmp_path, **keys) -> str:
 def test_the_shipped_copy_flies_the_same_network_on_the_base_at_that_scale(tmp_path,
                                                                           monkeypatch):
     monkeypatch.setattr(train, "MODELS_DIR", tmp_path / "models")
-    config = recipe(tmp_path, ship_base_twist_limit_scale=0.35)
+    config = recipe(tmp_path, ship_base_twist_limit_scale=0.35, ship_compensate_delay_s=0.02)
     assert train.main(["--config", config, "--out", str(ROBUST_EA), "--ship"]) == 0
     dest = tmp_path / "models" / "tqc_ea_rebased"
     meta = json.loads((dest / "meta.json").read_text())
@@ -35,6 +36,8 @@ def test_the_shipped_copy_flies_the_same_network_on_the_base_at_that_scale(tmp_p
     assert meta["config"]["ship_base_twist_limit_scale"] == 0.35
     assert yaml.safe_load((dest / "config.yaml").read_text())["ship_base_twist_limit_scale"] == 0.35
     assert meta["config"]["env"]["residual"]["twist_limit_scale"] == 0.7  # what it trained on
+    assert meta["compensate_delay_s"] == meta["config"]["ship_compensate_delay_s"] == 0.02
+    assert recorded_delay(shipped) == 0.02 and recorded_delay(run) == 0.0
     np.testing.assert_allclose(shipped.residual.gains.outer.output_limit,
                                run.residual.gains.outer.output_limit * 0.5, rtol=1e-12)
     np.testing.assert_array_equal(shipped.residual.gains.inner.kp, run.residual.gains.inner.kp)
@@ -51,19 +54,35 @@ def test_the_shipped_front_policy_is_its_recipes_seed_on_the_base_at_0735():
     assert front.metadata["seed"] == cfg["seed"]
     assert front.metadata["config"]["ship_base_twist_limit_scale"] == \
         cfg["ship_base_twist_limit_scale"] == 0.735
+    assert recorded_delay(front) == cfg["ship_compensate_delay_s"] == 0.035
     assert cfg["env"]["residual"]["twist_limit_scale"] == 0.75  # what it trained on
     np.testing.assert_allclose(front.residual.gains.outer.output_limit,
                                load_gains(cfg["env"]["residual"]["gains"]).outer.output_limit
                                * 0.735, rtol=1e-12)
 
 
-@pytest.mark.parametrize(("value", "says"), [(0, "must be"), (3.5, "must be in (0, 3]"),
-                                             ("fast", "number")])
-def test_a_bad_scale_is_exit_2_in_one_line_naming_the_key(tmp_path, capsys, value, says):
-    config = recipe(tmp_path, ship_base_twist_limit_scale=value)
+@pytest.mark.parametrize(("key", "value", "says"), [
+    ("ship_base_twist_limit_scale", 0, "must be"),
+    ("ship_base_twist_limit_scale", 3.5, "must be in (0, 3]"),
+    ("ship_base_twist_limit_scale", "fast", "number"),
+    ("ship_compensate_delay_s", 0.2, "0-0.05 s"),
+    ("ship_compensate_delay_s", -0.01, "0-0.05 s"),
+    ("ship_compensate_delay_s", "soon", "number")])
+def test_a_bad_ship_key_is_exit_2_in_one_line_naming_it(tmp_path, capsys, key, value, says):
+    config = recipe(tmp_path, **{key: value})
     assert train.main(["--config", config, "--out", str(ROBUST_EA), "--ship"]) == 2
     err = capsys.readouterr().err.strip()
-    assert "\n" not in err and "ship_base_twist_limit_scale" in err and says in err, err
+    assert "\n" not in err and key in err and says in err, err
+
+
+def test_a_bad_recorded_delay_is_refused_naming_the_file(tmp_path):
+    from controller_node.policy_export import restamp
+
+    front = MLPPolicy.load(SHIPPED_POLICIES["tqc-ea-front"])
+    path = restamp(SHIPPED_POLICIES["tqc-ea-front"], tmp_path / "late.safetensors",
+                   {**front.metadata, "compensate_delay_s": 0.5})
+    with pytest.raises(ConfigError, match="late.safetensors.*compensate_delay_s must lie"):
+        recorded_delay(MLPPolicy.load(path))
 
 
 def test_a_policy_without_a_base_is_refused(tmp_path, capsys):
@@ -74,4 +93,4 @@ def test_a_policy_without_a_base_is_refused(tmp_path, capsys):
         train.load_config(str(path))
     run = SHIPPED_POLICIES["tqc-hp"].parent
     with pytest.raises(ConfigError, match="not a residual policy"):
-        train.ship(run, tmp_path / "models", base_twist_limit_scale=0.7)
+        train.ship(run, tmp_path / "models", flight={"ship_base_twist_limit_scale": 0.7})

@@ -67,7 +67,8 @@ SHIPPED_ROWS = [("learning/config/train_tqc_hp.yaml", "tqc-hp",
                 ("learning/config/train_tqc_ea_front.yaml", "tqc-ea-front",
                  "results/ablation/residual_soft_graded_twist_limit_xy_energy_ea.yaml")]
 # What a shipped recipe adds to its row: the seed shipped, the base's scale at flight.
-SHIPPED_EXTRAS = {"tqc-ea-front": {"seed": 16, "ship_base_twist_limit_scale": 0.735}}
+SHIPPED_EXTRAS = {"tqc-ea-front": {"seed": 16, "ship_base_twist_limit_scale": 0.735,
+                                   "ship_compensate_delay_s": 0.035}}
 
 
 @pytest.mark.parametrize(("recipe", "name", "row"), SHIPPED_ROWS, ids=lambda v: str(v))

@@ -7,9 +7,13 @@
 # base at × 0.735, where the mean of the recipe's twelve kept seeds draws 100.8 W (-25.4 %)
 # and beats the tuned ×0.8 PID (min-power) in all five metrics. Seed 16, one of the two seeds
 # that do both on their own, from the replication sweep
-# (sweeps/residual_soft_graded_xy_energy_ea_seeds.yaml):
+# (sweeps/residual_soft_graded_xy_energy_ea_seeds.yaml). Its base's inner loop, the
+# attitude-stiff PID's, chatters at 14 ms or more of uncompensated actuation delay, so the
+# shipped copy records 35 ms of compensation, what controller_node flies by default
+# (--compensate-delay auto; launch/hardware.yaml's one setting):
 #   make ship-policy POLICY=ea_front ARGS="--out runs/sweeps/residual-soft-graded-xy-energy-ea-seeds/base-seed16"
 base: results/ablation/residual_soft_graded_twist_limit_xy_energy_ea.yaml
 name: tqc-ea-front
 seed: 16
 ship_base_twist_limit_scale: 0.735
+ship_compensate_delay_s: 0.035
