@@ -37,6 +37,7 @@ from evaluation.rollout import (
 from power_monitor.model import PowerModel
 
 RUNS_EVAL = RUNS_DIR / "eval"
+DEFAULT_CONTROLLERS = "pid,tqc-hp,tqc-ea"  # Table II's three
 LABELS = {"pid": "PID", "tqc-hp": "TQC-HP", "tqc-ea": "TQC-EA",
           "tqc-hp-robust": "TQC-HP robust", "tqc-ea-robust": "TQC-EA robust",
           "tqc-ea-front": "TQC-EA front"}
@@ -208,7 +209,7 @@ def training_curves(out: Path) -> None:
 
 def main(argv=None) -> int:
     p = OneLineArgumentParser(prog="evaluation", description=__doc__)
-    p.add_argument("--controllers", default="pid,tqc-hp,tqc-ea",
+    p.add_argument("--controllers", default=DEFAULT_CONTROLLERS,
                    help="comma-separated: pid, tqc-hp, tqc-ea or policy / gains paths")
     p.add_argument("--vehicle", default="mola",
                    help="mola, bluerov2_heavy or PATH.yaml (its own grid, gains and policies)")
@@ -232,7 +233,19 @@ def main(argv=None) -> int:
         wall = time.perf_counter() - t0
         table = table2(results, with_paper=is_mola)
         timing = ", ".join(f"{n} {r.wall_s:.1f} s" for n, r in results.items())
-        command = "make eval" + ("" if is_mola else f" VEHICLE={args.vehicle}")
+        chosen = ([] if args.controllers == DEFAULT_CONTROLLERS
+                  else [f"--controllers {args.controllers}"])
+
+        def make_command(*flags: str) -> str:
+            """The make line that writes a table, its ``ARGS`` included."""
+            line = "make eval" + ("" if is_mola else f" VEHICLE={args.vehicle}")
+            flags = (*chosen, *flags)
+            if len(flags) > 1 or " " in "".join(flags):
+                return line + f' ARGS="{" ".join(flags)}"'
+            return line + "".join(f" ARGS={f}" for f in flags)
+
+        command = make_command()
+
         on = "" if is_mola else (f", {vehicle.name} on its grid "
                                  f"(evaluation.rollout.vehicle_grid)")
         header = (f"# Table II on our simulator (729 episodes, noise off, ground truth{on})\n\n"
@@ -270,7 +283,7 @@ def main(argv=None) -> int:
             rob = robustness.run(names, vehicle, LABELS)
             (out / "robustness.md").write_text(
                 f"# Robustness (PID gains and policies unchanged, 729 grid{on})\n\n"
-                f"Command: `{command} ARGS=--robustness` (evaluation/robustness.py has "
+                f"Command: `{make_command('--robustness')}` (evaluation/robustness.py has "
                 "the cases).\n\n" + rob)
             print(rob)
         return 0

@@ -183,10 +183,10 @@ def write_csv(results: dict, pairs: GoalPairs, path: Path) -> None:
 
 
 def main(argv=None) -> int:
-    from evaluation.__main__ import LABELS, RUNS_EVAL
+    from evaluation.__main__ import DEFAULT_CONTROLLERS, LABELS, RUNS_EVAL
 
     p = OneLineArgumentParser(prog="evaluation.goals", description=__doc__)
-    p.add_argument("--controllers", default="pid,tqc-hp,tqc-ea",
+    p.add_argument("--controllers", default=DEFAULT_CONTROLLERS,
                    help="comma-separated: pid, tqc-hp, tqc-ea or policy/gains paths")
     p.add_argument("--seed", type=int, default=GOALS_SEED, help="the pairs' seed (default 7)")
     p.add_argument("--vehicle", default="mola", help="mola, bluerov2_heavy or PATH.yaml")
@@ -214,6 +214,8 @@ def main(argv=None) -> int:
         text = table(results, grid_summary, pairs)
         on = f", {vehicle.name}, offsets scaled to it" if sub else ""
         command = "make eval-goals" + (f" VEHICLE={args.vehicle}" if sub else "")
+        if args.controllers != DEFAULT_CONTROLLERS:  # the command that wrote this table
+            command += f" ARGS=--controllers={args.controllers}"
         header = (f"# The goal protocol (1458 pairs, level goals at any heading{on})\n\n"
                   f"Command: `{command}` (python -m evaluation.goals --seed {args.seed})."
                   " Goals in x, y ∈ [-5, 5] m, z ∈ [3, 8] m, heading uniform; settling as in "

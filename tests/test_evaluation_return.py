@@ -101,3 +101,11 @@ def test_validation_starts_are_the_grids_moved_within_their_bounds():
     assert moved[:, 2].min() >= 2.0 and moved[:, 2].max() <= 6.0
     np.testing.assert_array_equal(moved, validation_grid())
     assert not np.array_equal(moved, validation_grid(seed=1))
+
+
+def test_a_table_names_the_command_that_wrote_it_controllers_included(tmp_path):
+    """`make eval ARGS="--controllers ..."` heads the tables it writes, not `make eval`."""
+    from evaluation.__main__ import main
+
+    assert main(["--controllers", "pid", "--no-figures", "--out", str(tmp_path)]) == 0
+    assert 'Command: `make eval ARGS="--controllers pid"`' in (tmp_path / "table2.md").read_text()
