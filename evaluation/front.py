@@ -359,8 +359,10 @@ def figure(family: dict, policies: dict, path: Path,
                            (axes[1], "settling_time_s", "t_s (s)")):
         for gains, marker in (("tuned", "o-"), ("attitude-stiff", "s-")):
             members = [(n, r) for n, r in family.items() if f"PID {gains} " in n]
+            scales = [n.split("×")[1].split(",")[0] for n, _ in members]
+            flown = f"{scales[0]}-{scales[-1]}" if len(scales) > 1 else "".join(scales)
             ax.plot([r[key] for _, r in members], [r["power"] for _, r in members], marker,
-                    label=f"PID {gains}, ν_max × 0.4-1.2, {family_allocation}", alpha=0.8)
+                    label=f"PID {gains}, ν_max × {flown}, {family_allocation}", alpha=0.8)
             for n, r in members[:: max(1, len(members) // 4)]:
                 ax.annotate(n.split("×")[1].split(",")[0], (r[key], r["power"]), fontsize=7,
                             textcoords="offset points", xytext=(3, 3))
