@@ -713,6 +713,9 @@ def ship(run_dir: Path, models_dir: Path | None = None, name: str | None = None,
 
 def flown_meta(meta: dict, policy_src: Path, flight: dict) -> dict:
     """``meta`` for the run's policy as ``flight`` (:data:`SHIP_KEYS`) ships it (:func:`ship`)."""
+    # The scale the policy file's base flies now: a shipped copy's own, else the run's.
+    flown = meta["config"].get("ship_base_twist_limit_scale", meta["config"]["env"].get(
+        "residual", {}).get("twist_limit_scale", 1.0))
     meta = {**meta, "config": {**meta["config"], **flight}}
     if "ship_base_twist_limit_scale" in flight:
         policy = policy_export.MLPPolicy.load(policy_src)
@@ -720,9 +723,8 @@ def flown_meta(meta: dict, policy_src: Path, flight: dict) -> dict:
             raise ConfigError("ship_base_twist_limit_scale: the run's policy is not a "
                               "residual policy, it has no base PID to scale",
                               source=str(policy_src))
-        trained = float(meta["config"]["env"]["residual"].get("twist_limit_scale", 1.0))
         scale = flight["ship_base_twist_limit_scale"]
-        meta["residual"] = policy.residual.with_base_twist_limit(scale / trained).to_dict()
+        meta["residual"] = policy.residual.with_base_twist_limit(scale / flown).to_dict()
     if "ship_compensate_delay_s" in flight:
         meta[COMPENSATE_DELAY_KEY] = flight["ship_compensate_delay_s"]
     return meta

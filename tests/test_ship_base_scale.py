@@ -44,6 +44,12 @@ def test_the_shipped_copy_flies_the_same_network_on_the_base_at_that_scale(tmp_p
     for (w0, b0), (w1, b1) in zip(run.layers, shipped.layers, strict=True):
         np.testing.assert_array_equal(w0, w1)
         np.testing.assert_array_equal(b0, b1)
+    # Shipped again from the shipped copy, the base is not scaled twice.
+    assert train.main(["--config", config, "--out", str(dest), "--ship",
+                       "--set", "name=tqc-ea-again"]) == 0
+    again = MLPPolicy.load(tmp_path / "models" / "tqc_ea_again" / "policy.safetensors")
+    np.testing.assert_allclose(again.residual.gains.outer.output_limit,
+                               shipped.residual.gains.outer.output_limit, rtol=1e-12)
 
 
 def test_the_shipped_front_policy_is_its_recipes_seed_on_the_base_at_0735():
