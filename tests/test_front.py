@@ -130,3 +130,13 @@ def test_a_recipes_seeds_share_its_mean_rows_legend_entry(tmp_path):
     figure(family, means, mean_only, "min-power")
     # one legend entry either way: the seeds add dots, not legend rows
     assert imread(with_seeds).shape == imread(mean_only).shape
+
+
+def test_by_default_each_front_places_the_shipped_policies_that_fly_its_allocation():
+    """A min-power residual is judged against the min-power family, never credited on
+    the least-squares front with what its allocator saves."""
+    from evaluation.front import shipped_flying
+
+    assert shipped_flying("least-squares") == ["tqc-hp", "tqc-ea", "tqc-hp-robust",
+                                               "tqc-ea-robust"]
+    assert shipped_flying("min-power") == ["tqc-ea-front"]
