@@ -149,10 +149,14 @@ class ControllerNode:
         self.stream = stream
         # With a key: GOAL and SIM_RESET must be signed, and our PWM is (auvstack.auth).
         self.signer = auth.Signer(auth_key) if auth_key else None
-        verifier = auth.Verifier(auth_key) if auth_key else None
         controller.reset(1)
-        subs = lcmio.SafeSubscriber(lc, self.rejects)
-        if nav == "ground-truth":
+        self._subscribe(auth.Verifier(auth_key) if auth_key else None)
+
+    def _subscribe(self, verifier) -> None:
+        """Navigation inputs by ``nav``, the (signed, with a key) commands, HEALTH, and on
+        the sim clock its ticks."""
+        subs = lcmio.SafeSubscriber(self.lc, self.rejects)
+        if self.nav_mode == "ground-truth":
             subs.subscribe(self.ch.SIM_STATE, navlcm.odometry_light_t, self._on_truth)
         else:
             subs.subscribe(self.ch.IMU, senlcm.imu_t, self._on_imu)
@@ -167,7 +171,7 @@ class ControllerNode:
         auth.subscribe_command(subs, self.ch.HEALTH_RESET, auvlcm.health_reset_t,
                                self._on_health_reset, verifier)
         subs.subscribe(self.ch.HEALTH, auvlcm.health_t, self._on_health)
-        if clock == "sim":
+        if self.clock == "sim":
             subs.subscribe(self.ch.SIM_TICK, auvlcm.sim_tick_t, self._on_tick)
 
     # --- handlers -----------------------------------------------------------------------

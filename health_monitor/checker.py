@@ -282,70 +282,12 @@ class HealthChecker:
 
     def conditions(self, now: int) -> list[Condition]:
         """Every trigger and warning present at ``now`` (µs)."""
-        L = self.limits
         out: list[Condition] = []
-
-        def timed(reason: Reason, timer: Persistent, limit_s: float, what: str) -> None:
-            elapsed = timer.elapsed_us(now)
-            if elapsed is not None:
-                out.append(Condition(reason, elapsed >= us(limit_s),
-                                     f"{what} for {_s(elapsed)} (limit {limit_s:g} s)"))
-
-        waiting = []
-        for name in SENSORS:
-            sample = self.latest.get(name)
-            if sample is None:
-                waiting.append(name)
-                continue
-            age, limit_s = max(0, now - sample.stamp_us), L.stale_s[name.lower()]
-            if 2 * age > us(limit_s):
-                out.append(Condition(STALE_REASON[name], age > us(limit_s),
-                                     f"no {name} for {_s(age)} (limit {limit_s:g} s)"))
-        timed(Reason.DVL_NO_BOTTOM_LOCK, self.lock_lost, L.dvl_lock_lost_for_s,
-              "DVL without bottom lock")
-        for source, (leaking, timer) in sorted(self.leaks.items()):
-            if leaking:
-                timed(Reason.LEAK, timer, L.leak_for_s, f"leak ({source})")
-        stamp, q, depth, position = self._pose(now)
-        if stamp is not None and q is not None:
-            roll, pitch = roll_pitch(q)
-            self.tilted.update(stamp, abs(roll) > L.max_roll_rad or abs(pitch) > L.max_pitch_rad)
-            timed(Reason.ATTITUDE, self.tilted, L.attitude_for_s,
-                  f"roll {math.degrees(roll):.0f}, pitch {math.degrees(pitch):.0f} degrees "
-                  f"beyond {math.degrees(L.max_roll_rad):g}, {math.degrees(L.max_pitch_rad):g}")
-        if depth is not None:
-            depth_stamp = stamp if position is not None else self.latest["DEPTH"].stamp_us
-            self.too_deep.update(depth_stamp, depth > L.max_depth_m)
-            timed(Reason.TOO_DEEP, self.too_deep, L.depth_for_s,
-                  f"depth {depth:.2f} m beyond {L.max_depth_m:g} m")
-        if self.altitude is not None:
-            timed(Reason.TOO_LOW_ALTITUDE, self.too_low, L.altitude_for_s,
-                  f"altitude {self.altitude.value:.2f} m below {L.min_altitude_m:g} m")
-        if position is not None:
-            outside = [f"{axis} {v:.1f} m outside [{lo:g}, {hi:g}]"
-                       for axis, v, (lo, hi) in zip("xyz", position, L.box, strict=True)
-                       if not lo <= v <= hi]
-            self.outside.update(stamp, bool(outside))
-            timed(Reason.OUTSIDE_BOX, self.outside, L.box_for_s,
-                  "; ".join(outside) or "outside the box")
-        elif "NAV" in self.latest:
-            out.append(Condition(Reason.NAV_LOST, False,
-                                 f"NAV {_s(now - self.latest['NAV'].stamp_us)} old (limit "
-                                 f"{L.stale_s['nav']:g} s): attitude and depth from the "
-                                 f"sensors, box unchecked"))
-        else:
-            waiting.append("NAV")
+        waiting: list[str] = []
+        self._sensor_conditions(now, out, waiting)
+        self._pose_conditions(now, out, waiting)
         out.extend(self._battery(now))
-        start = self.first_goal_us if L.mission_counted_from == "first_goal" else self.start_us
-        if start is not None and now - start > us(L.mission_max_s):
-            since = "the first GOAL" if L.mission_counted_from == "first_goal" else "start"
-            out.append(Condition(Reason.MISSION_TIME, True,
-                                 f"mission {(now - start) / 1e6:.0f} s since {since} (limit "
-                                 f"{L.mission_max_s:g} s)"))
-        status = self.latest.get("CONTROLLER_STATUS")
-        if status is not None:
-            timed(Reason.CONTROLLER_FAULT, self.controller_fault, L.controller_not_ok_for_s,
-                  f"controller '{status.value}'")
+        self._mission_conditions(now, out)
         if waiting:
             out.append(Condition(Reason.WAITING_FOR_DATA, False,
                                  f"waiting for {', '.join(waiting)}"))
@@ -357,6 +299,82 @@ class HealthChecker:
                                  f"{len(self._rejected)} message(s) rejected in "
                                  f"{REJECTED_WINDOW_S:g} s on {', '.join(channels)}"))
         return out
+
+    @staticmethod
+    def _timed(out: list[Condition], now: int, reason: Reason, timer: Persistent,
+               limit_s: float, what: str) -> None:
+        """A condition that triggers once it has persisted ``limit_s``; a warning before."""
+        elapsed = timer.elapsed_us(now)
+        if elapsed is not None:
+            out.append(Condition(reason, elapsed >= us(limit_s),
+                                 f"{what} for {_s(elapsed)} (limit {limit_s:g} s)"))
+
+    def _sensor_conditions(self, now: int, out: list[Condition], waiting: list[str]) -> None:
+        """Silent sensors, the DVL's lost bottom lock and leaks."""
+        L = self.limits
+        for name in SENSORS:
+            sample = self.latest.get(name)
+            if sample is None:
+                waiting.append(name)
+                continue
+            age, limit_s = max(0, now - sample.stamp_us), L.stale_s[name.lower()]
+            if 2 * age > us(limit_s):
+                out.append(Condition(STALE_REASON[name], age > us(limit_s),
+                                     f"no {name} for {_s(age)} (limit {limit_s:g} s)"))
+        self._timed(out, now, Reason.DVL_NO_BOTTOM_LOCK, self.lock_lost,
+                    L.dvl_lock_lost_for_s, "DVL without bottom lock")
+        for source, (leaking, timer) in sorted(self.leaks.items()):
+            if leaking:
+                self._timed(out, now, Reason.LEAK, timer, L.leak_for_s, f"leak ({source})")
+
+    def _pose_conditions(self, now: int, out: list[Condition], waiting: list[str]) -> None:
+        """Attitude, depth, altitude and the box, from NAV while it is fresh, else attitude
+        and depth from the sensors."""
+        L = self.limits
+        stamp, q, depth, position = self._pose(now)
+        if stamp is not None and q is not None:
+            roll, pitch = roll_pitch(q)
+            self.tilted.update(stamp, abs(roll) > L.max_roll_rad or abs(pitch) > L.max_pitch_rad)
+            self._timed(out, now, Reason.ATTITUDE, self.tilted, L.attitude_for_s,
+                        f"roll {math.degrees(roll):.0f}, pitch {math.degrees(pitch):.0f} "
+                        f"degrees beyond {math.degrees(L.max_roll_rad):g}, "
+                        f"{math.degrees(L.max_pitch_rad):g}")
+        if depth is not None:
+            depth_stamp = stamp if position is not None else self.latest["DEPTH"].stamp_us
+            self.too_deep.update(depth_stamp, depth > L.max_depth_m)
+            self._timed(out, now, Reason.TOO_DEEP, self.too_deep, L.depth_for_s,
+                        f"depth {depth:.2f} m beyond {L.max_depth_m:g} m")
+        if self.altitude is not None:
+            self._timed(out, now, Reason.TOO_LOW_ALTITUDE, self.too_low, L.altitude_for_s,
+                        f"altitude {self.altitude.value:.2f} m below {L.min_altitude_m:g} m")
+        if position is not None:
+            outside = [f"{axis} {v:.1f} m outside [{lo:g}, {hi:g}]"
+                       for axis, v, (lo, hi) in zip("xyz", position, L.box, strict=True)
+                       if not lo <= v <= hi]
+            self.outside.update(stamp, bool(outside))
+            self._timed(out, now, Reason.OUTSIDE_BOX, self.outside, L.box_for_s,
+                        "; ".join(outside) or "outside the box")
+        elif "NAV" in self.latest:
+            out.append(Condition(Reason.NAV_LOST, False,
+                                 f"NAV {_s(now - self.latest['NAV'].stamp_us)} old (limit "
+                                 f"{L.stale_s['nav']:g} s): attitude and depth from the "
+                                 f"sensors, box unchecked"))
+        else:
+            waiting.append("NAV")
+
+    def _mission_conditions(self, now: int, out: list[Condition]) -> None:
+        """The mission's time limit and the controller's own status."""
+        L = self.limits
+        start = self.first_goal_us if L.mission_counted_from == "first_goal" else self.start_us
+        if start is not None and now - start > us(L.mission_max_s):
+            since = "the first GOAL" if L.mission_counted_from == "first_goal" else "start"
+            out.append(Condition(Reason.MISSION_TIME, True,
+                                 f"mission {(now - start) / 1e6:.0f} s since {since} (limit "
+                                 f"{L.mission_max_s:g} s)"))
+        status = self.latest.get("CONTROLLER_STATUS")
+        if status is not None:
+            self._timed(out, now, Reason.CONTROLLER_FAULT, self.controller_fault,
+                        L.controller_not_ok_for_s, f"controller '{status.value}'")
 
     def _battery(self, now: int) -> list[Condition]:
         """BATTERY_ENDURANCE's energy against its reserve while it is fresh, else

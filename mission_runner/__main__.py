@@ -28,7 +28,7 @@ from auvstack.cli import OneLineArgumentParser, add_auth_argument, add_lcm_argum
 PROG = "mission_runner"
 
 
-def main(argv=None) -> int:
+def build_parser() -> OneLineArgumentParser:
     p = OneLineArgumentParser(prog=PROG, description=__doc__,
                               formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("mission", help="a mission YAML, e.g. missions/survey.yaml")
@@ -46,13 +46,40 @@ def main(argv=None) -> int:
                         "fly home when the battery's energy above its reserve no longer "
                         "covers the return; default: the battery is not watched")
     add_auth_argument(p)
-    args = p.parse_args(argv)
+    return p
+
+
+def write_outputs(args, mission, result, runner) -> None:
+    """The run folder (logs and, unless ``--no-plot``, path.png) and the summary lines."""
+    label = Path(args.label).stem  # a policy path names its run by the file's stem
+    tag = "-".join(x for x in (mission.name, label, time.strftime("%Y%m%d-%H%M%S")) if x)
+    out = Path(args.out) if args.out else RUNS_DIR / "missions" / tag
+    from mission_runner.runner import write_logs
+
+    write_logs(result, out)
+    if not args.no_plot and result.path:
+        try:
+            from mission_runner.plot import plot_path
+        except ImportError:
+            print("path.png skipped: matplotlib is not installed", flush=True)
+        else:
+            plot_path(result, out / "path.png")
+    print(result.summary(), flush=True)
+    print(f"mission log: {out}", flush=True)
+    if runner.rejects.count:
+        print(f"rejected {runner.rejects.count} message(s): "
+              + ", ".join(f"{n} on {c}" for c, n in sorted(runner.rejects.by_channel.items())),
+              flush=True)
+
+
+def main(argv=None) -> int:
+    args = build_parser().parse_args(argv)
 
     def body():
         from auvstack import auth, lcmio
         from mission_runner.energy import ReturnModel
         from mission_runner.mission_file import load_mission
-        from mission_runner.runner import MissionRunner, write_logs
+        from mission_runner.runner import MissionRunner
 
         mission = load_mission(args.mission)
         return_model = (ReturnModel.parse(args.return_energy) if args.return_energy
@@ -73,23 +100,7 @@ def main(argv=None) -> int:
                                return_model=return_model,
                                verifier=auth.Verifier(key) if key else None)
         result = runner.run()
-        label = Path(args.label).stem  # a policy path names its run by the file's stem
-        tag = "-".join(x for x in (mission.name, label, time.strftime("%Y%m%d-%H%M%S")) if x)
-        out = Path(args.out) if args.out else RUNS_DIR / "missions" / tag
-        write_logs(result, out)
-        if not args.no_plot and result.path:
-            try:
-                from mission_runner.plot import plot_path
-            except ImportError:
-                print("path.png skipped: matplotlib is not installed", flush=True)
-            else:
-                plot_path(result, out / "path.png")
-        print(result.summary(), flush=True)
-        print(f"mission log: {out}", flush=True)
-        if runner.rejects.count:
-            print(f"rejected {runner.rejects.count} message(s): "
-                  + ", ".join(f"{n} on {c}" for c, n in sorted(runner.rejects.by_channel.items())),
-                  flush=True)
+        write_outputs(args, mission, result, runner)
         return result.exit_code
 
     return run_main(PROG, body)

@@ -91,7 +91,7 @@ def battery_line(args, battery) -> str:
     return pack
 
 
-def main(argv=None) -> int:
+def build_parser() -> OneLineArgumentParser:
     p = OneLineArgumentParser(prog=PROG, description=__doc__)
     p.add_argument("command", nargs="?", choices=["live", "fit", "report"], default="live",
                    help="live (default): POWER for every THRUSTER_PWM on the bus; fit: write "
@@ -119,13 +119,50 @@ def main(argv=None) -> int:
                    help="seconds of draw that BATTERY_ENDURANCE averages (default 30)")
     p.add_argument("--json", action="store_true", help="report: print the report as JSON")
     p.add_argument("--no-plot", action="store_true", help="fit: skip the PNG of the fit")
+    return p
+
+
+def print_report(args, report: dict) -> None:
+    """``report LOG``: the log's energy per thruster, as text or ``--json``."""
+    if args.json:
+        print(json.dumps(report, indent=2))
+        return
+    print(f"log {args.log}: {report['pwm_messages']} PWM messages over "
+          f"{report['duration_s']:.2f} s, {report['rejected_messages']} rejected, "
+          f"{report['clamped_values']} values clamped")
+    for i, e in enumerate(report["thruster_energy_j"]):
+        print(f"  thruster {i + 1}: {e:.3f} J")
+    print(f"  total: {report['total_energy_j']:.3f} J, mean power "
+          f"{report['mean_power_w']:.3f} W")
+
+
+def run_monitor_live(args, monitor, battery) -> None:
+    """POWER (and the battery's messages) for every THRUSTER_PWM until SIGTERM or SIGINT."""
+    from auvstack import lcmio
+    from power_monitor.node import run_live
+
+    lc = lcmio.open_lcm(args.lcm_url, PROG)
+    running = [True]
+
+    def stop(signum, frame):
+        running[0] = False
+
+    signal.signal(signal.SIGTERM, stop)
+    signal.signal(signal.SIGINT, stop)
+    sys.stderr.write(f"{PROG}: T200 at {args.voltage:g} V ({args.mode}), "
+                     f"{battery_line(args, battery)}, prefix {args.prefix}\n")
+    run_live(lc, monitor, args.prefix, lambda: running[0])
+
+
+def main(argv=None) -> int:
+    p = build_parser()
     args = p.parse_args(argv)
     if (args.command == "report") != (args.log is not None):
         p.error("a log file goes with report, and only there: power_monitor report LOG")
 
     def body():
         from power_monitor.model import PowerModel
-        from power_monitor.node import PowerMonitor, process_log, run_live
+        from power_monitor.node import PowerMonitor, process_log
 
         if args.command == "fit":
             do_fit(args.voltage, plot=not args.no_plot)
@@ -134,31 +171,9 @@ def main(argv=None) -> int:
         monitor = PowerMonitor(PowerModel(args.voltage, args.mode), args.thrusters, args.watchdog,
                                battery)
         if args.command == "report":
-            report = process_log(args.log, monitor, args.prefix)
-            if args.json:
-                print(json.dumps(report, indent=2))
-            else:
-                print(f"log {args.log}: {report['pwm_messages']} PWM messages over "
-                      f"{report['duration_s']:.2f} s, {report['rejected_messages']} rejected, "
-                      f"{report['clamped_values']} values clamped")
-                for i, e in enumerate(report["thruster_energy_j"]):
-                    print(f"  thruster {i + 1}: {e:.3f} J")
-                print(f"  total: {report['total_energy_j']:.3f} J, mean power "
-                      f"{report['mean_power_w']:.3f} W")
-            return 0
-        from auvstack import lcmio
-
-        lc = lcmio.open_lcm(args.lcm_url, PROG)
-        running = [True]
-
-        def stop(signum, frame):
-            running[0] = False
-
-        signal.signal(signal.SIGTERM, stop)
-        signal.signal(signal.SIGINT, stop)
-        sys.stderr.write(f"{PROG}: T200 at {args.voltage:g} V ({args.mode}), "
-                         f"{battery_line(args, battery)}, prefix {args.prefix}\n")
-        run_live(lc, monitor, args.prefix, lambda: running[0])
+            print_report(args, process_log(args.log, monitor, args.prefix))
+        else:
+            run_monitor_live(args, monitor, battery)
         return 0
 
     return run_main(PROG, body)

@@ -106,6 +106,94 @@ def _fault_schedule(args, vehicle):
     return faults.load_schedule(args.inject, vehicle, battery=args.battery)
 
 
+def _check_args(args) -> None:
+    """The options that contradict each other or lie out of range, each refused in one line
+    before anything opens."""
+    if args.watchdog <= 0 or args.tick_timeout <= 0 or args.substeps < 1:
+        raise ConfigError("--watchdog and --tick-timeout must be > 0, --substeps >= 1")
+    delay, jitter = args.actuation_delay, args.actuation_jitter
+    if not (0 <= delay <= 0.05 and 0 <= jitter <= 0.05 and delay + jitter <= 0.05):
+        raise ConfigError(f"--actuation-delay {delay} and --actuation-jitter {jitter}: "
+                          f"each and their sum must lie in 0-0.05 s (one control step)")
+    if (delay or jitter) and not args.lockstep:
+        raise ConfigError("--actuation-delay/--actuation-jitter are for lockstep; the wall "
+                          "clock applies each PWM when it arrives")
+    _device_ports(args)
+
+
+def _serve_devices(args, vehicle):
+    """The A50 and ArduSub endpoints of ``--devices`` on 127.0.0.1, or None without it."""
+    if not args.devices:
+        return None
+    if vehicle.autopilot is None:
+        raise ConfigError("--devices: no autopilot block (autopilot.outputs, "
+                          "autopilot.reversed): the simulated autopilot needs the "
+                          "thrusters' wiring", source=vehicle.source)
+    dvl_port, mavlink_port = _device_ports(args)
+    try:
+        from sim_node.devices.in_the_loop import DevicesInTheLoop
+    except ImportError as err:
+        raise ConfigError(f"--devices needs the vehicle extra's pymavlink "
+                          f"(pip install -e '.[vehicle]'): {err}") from err
+    return DevicesInTheLoop(vehicle, dvl_port, mavlink_port, args.noise == "on", _say)
+
+
+def _build_node(args):
+    """The simulator and its LCM shell as the options ask, and what it serves."""
+    from auvstack import auth, lcmio
+    from auvstack.vehicle import load_vehicle
+    from sim_node.node import SimNode
+    from sim_node.simulator import Simulator
+
+    current = parse_numbers(args.current, 3, "--current", "N,E,D (m/s)")
+    vehicle = load_vehicle(args.vehicle)
+    schedule = _fault_schedule(args, vehicle)
+    pose = parse_pose(args.initial_pose)
+    key = auth.key_from_args(args.auth_key)
+    lc = lcmio.open_lcm(args.lcm_url, PROG)
+    sim = Simulator(vehicle, noise=args.noise == "on", seed=args.seed,
+                    substeps=args.substeps, current_ned=current, battery=args.battery)
+    devices = _serve_devices(args, vehicle)
+    node = SimNode(sim, lc, args.prefix, args.watchdog, args.tick_timeout, pose,
+                   auth.Verifier(key) if key else None, args.actuation_delay,
+                   args.actuation_jitter, args.seed, devices, schedule)
+    return node, vehicle, devices, schedule
+
+
+def _started_line(args, vehicle, devices, schedule) -> str:
+    mode = "lockstep" if args.lockstep else "wall clock"
+    served = ""
+    if devices is not None:
+        dvl_port, mavlink_port = _device_ports(args)
+        served = (f"; devices on 127.0.0.1: DVL A50 on TCP {dvl_port}, ArduSub MAVLink to "
+                  f"UDP {mavlink_port}")
+    if args.inject is not None:
+        count = len(schedule.faults)
+        served += f"; {count} fault{'' if count == 1 else 's'} from {args.inject}"
+    return (f"{PROG}: {vehicle.name} ({vehicle.source}), {mode}, noise {args.noise}, seed "
+            f"{args.seed}, prefix {args.prefix}{served}\n")
+
+
+def _fly(node, devices, args) -> None:
+    """Run until stopped or ``--max-steps``; the devices go neutral and close on the way out."""
+    def stop(signum, frame):
+        node.running = False
+
+    signal.signal(signal.SIGTERM, stop)
+    signal.signal(signal.SIGINT, stop)
+    try:
+        if args.lockstep:
+            node.run_lockstep(args.max_steps)
+        else:
+            node.run_wall(args.max_steps)
+            node.report_latency()
+    finally:
+        if devices is not None:
+            node.release_devices()
+            _say(devices.summary())
+            devices.close()
+
+
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
     if args.clock == "wall" and args.lockstep:
@@ -116,71 +204,10 @@ def main(argv=None) -> int:
                              "--lockstep or --clock sim")
 
     def body():
-
-        from auvstack import auth, lcmio
-        from auvstack.vehicle import load_vehicle
-        from sim_node.node import SimNode
-        from sim_node.simulator import Simulator
-
-        if args.watchdog <= 0 or args.tick_timeout <= 0 or args.substeps < 1:
-            raise ConfigError("--watchdog and --tick-timeout must be > 0, --substeps >= 1")
-        delay, jitter = args.actuation_delay, args.actuation_jitter
-        if not (0 <= delay <= 0.05 and 0 <= jitter <= 0.05 and delay + jitter <= 0.05):
-            raise ConfigError(f"--actuation-delay {delay} and --actuation-jitter {jitter}: "
-                              f"each and their sum must lie in 0-0.05 s (one control step)")
-        if (delay or jitter) and not args.lockstep:
-            raise ConfigError("--actuation-delay/--actuation-jitter are for lockstep; the wall "
-                              "clock applies each PWM when it arrives")
-        current = parse_numbers(args.current, 3, "--current", "N,E,D (m/s)")
-        dvl_port, mavlink_port = _device_ports(args)
-        vehicle = load_vehicle(args.vehicle)
-        if args.devices and vehicle.autopilot is None:
-            raise ConfigError("--devices: no autopilot block (autopilot.outputs, "
-                              "autopilot.reversed): the simulated autopilot needs the "
-                              "thrusters' wiring", source=vehicle.source)
-        schedule = _fault_schedule(args, vehicle)
-        pose = parse_pose(args.initial_pose)
-        key = auth.key_from_args(args.auth_key)
-        lc = lcmio.open_lcm(args.lcm_url, PROG)
-        sim = Simulator(vehicle, noise=args.noise == "on", seed=args.seed,
-                        substeps=args.substeps, current_ned=current, battery=args.battery)
-        devices = None
-        if args.devices:
-            try:
-                from sim_node.devices.in_the_loop import DevicesInTheLoop
-            except ImportError as err:
-                raise ConfigError(f"--devices needs the vehicle extra's pymavlink "
-                                  f"(pip install -e '.[vehicle]'): {err}") from err
-            devices = DevicesInTheLoop(vehicle, dvl_port, mavlink_port, args.noise == "on",
-                                       _say)
-        node = SimNode(sim, lc, args.prefix, args.watchdog, args.tick_timeout, pose,
-                       auth.Verifier(key) if key else None, delay, jitter, args.seed,
-                       devices, schedule)
-
-        def stop(signum, frame):
-            node.running = False
-
-        signal.signal(signal.SIGTERM, stop)
-        signal.signal(signal.SIGINT, stop)
-        mode = "lockstep" if args.lockstep else "wall clock"
-        served = (f"; devices on 127.0.0.1: DVL A50 on TCP {dvl_port}, ArduSub MAVLink to "
-                  f"UDP {mavlink_port}" if devices else "")
-        if args.inject is not None:
-            count = len(schedule.faults)
-            served += f"; {count} fault{'' if count == 1 else 's'} from {args.inject}"
-        sys.stderr.write(f"{PROG}: {vehicle.name} ({vehicle.source}), {mode}, noise "
-                         f"{args.noise}, seed {args.seed}, prefix {args.prefix}{served}\n")
-        try:
-            if args.lockstep:
-                node.run_lockstep(args.max_steps)
-            else:
-                node.run_wall(args.max_steps)
-                node.report_latency()
-        finally:
-            if devices is not None:
-                node.release_devices()
-                _say(devices.summary())
-                devices.close()
+        _check_args(args)
+        node, vehicle, devices, schedule = _build_node(args)
+        sys.stderr.write(_started_line(args, vehicle, devices, schedule))
+        _fly(node, devices, args)
         by_channel = ", ".join(f"{c} {n}" for c, n in sorted(node.rejects.by_channel.items()))
         sys.stderr.write(f"{PROG}: stopped; {node.rejects.count} messages rejected in all"
                          f"{f' ({by_channel})' if by_channel else ''}\n")
