@@ -26,16 +26,19 @@ from __future__ import annotations
 
 import functools
 from dataclasses import dataclass
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
-from auvstack import CONTROL_PERIOD_S, dynamics
+from auvstack import CONTROL_PERIOD_S
 from auvstack.battery import Battery
 from auvstack.errors import ConfigError
 from auvstack.power import DEGREE, SCALE_US, shipped_fit
 from auvstack.t200 import clamp_pwm, measured_tables, supply_weights
 from auvstack.vehicle import Vehicle
+
+if TYPE_CHECKING:  # the model (numba) loads where a step is taken, not in power_monitor
+    from auvstack import dynamics
 
 #: The voltages with a shipped power fit (``python -m power_monitor fit``).
 FIT_VOLTAGES = (12, 14, 16, 18, 20)
@@ -207,7 +210,7 @@ class BatterySupply:
         return float(s.voltage[i]), float(s.current[i]), float(s.state_of_charge[i])
 
     def step(self, sim_state: dynamics.SimState, pwm_us, params: dynamics.Params,
-             dt: float = CONTROL_PERIOD_S, substeps: int = dynamics.DEFAULT_SUBSTEPS,
+             dt: float = CONTROL_PERIOD_S, substeps: int | None = None,
              pwm_before=None, delay_s=None) -> dynamics.SimState:
         """``dynamics.step``'s arguments and result; the packs advance with it."""
         sim_state, self.state = powered_step(sim_state, self.state, pwm_us, params,
@@ -226,9 +229,13 @@ class _Nominal:
         """Nothing to recharge."""
 
     @staticmethod
-    def step(sim_state, pwm_us, params, dt=CONTROL_PERIOD_S,
-             substeps=dynamics.DEFAULT_SUBSTEPS, pwm_before=None, delay_s=None):
-        return dynamics.step(sim_state, pwm_us, params, dt, substeps, pwm_before, delay_s)
+    def step(sim_state, pwm_us, params, dt=CONTROL_PERIOD_S, substeps=None, pwm_before=None,
+             delay_s=None):
+        from auvstack import dynamics
+
+        return dynamics.step(sim_state, pwm_us, params, dt,
+                             dynamics.DEFAULT_SUBSTEPS if substeps is None else substeps,
+                             pwm_before, delay_s)
 
 
 #: The supply of a vehicle without a modelled battery (what sim_node flies by default).
@@ -237,12 +244,16 @@ NOMINAL = _Nominal()
 
 def powered_step(sim_state: dynamics.SimState, battery_state: BatteryState, pwm_us,
                  params: dynamics.Params, battery: Battery, power: SupplyPower,
-                 dt: float = CONTROL_PERIOD_S, substeps: int = dynamics.DEFAULT_SUBSTEPS,
+                 dt: float = CONTROL_PERIOD_S, substeps: int | None = None,
                  pwm_before=None, delay_s=None
                  ) -> tuple[dynamics.SimState, BatteryState]:
     """One step of N vehicles on their packs (module docstring): the supply voltage of each
     part of the step is the pack's terminal voltage under that part's PWM; with an actuation
-    delay (``dynamics.step``) ``pwm_before`` holds for the first ``delay_s``."""
+    delay (``dynamics.step``) ``pwm_before`` holds for the first ``delay_s``;
+    ``substeps``: ``dynamics.DEFAULT_SUBSTEPS`` unless given."""
+    from auvstack import dynamics
+
+    substeps = dynamics.DEFAULT_SUBSTEPS if substeps is None else substeps
     pwm = np.asarray(pwm_us, dtype=float)
     if delay_s is None:
         parts = [(pwm, dt)]

@@ -11,7 +11,6 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-from scipy.optimize import nnls
 
 from auvstack.errors import ConfigError
 from auvstack.power import DEGREE, SCALE_US, PowerFit, load_fit, shipped_fit
@@ -26,6 +25,8 @@ def fit(table: T200Table) -> PowerFit:
     for mask, d in ((table.pwm_us > hi, (table.pwm_us - hi) / SCALE_US),
                     (table.pwm_us < lo, (lo - table.pwm_us) / SCALE_US)):
         A = np.column_stack([d[mask] ** (k + 1) for k in range(DEGREE)])
+        from scipy.optimize import nnls  # the fit alone needs scipy, not the live monitor
+
         coef, _ = nnls(A, table.power_w[mask])
         halves.append(coef)
     return PowerFit(voltage=table.voltage, dead_band=(lo, hi), forward=halves[0],
