@@ -145,6 +145,9 @@ def test_garbage_on_every_channel_changes_nothing(procs, lcm_url):
             sent += 1
         bus.spin(0.005)  # paced: UDP itself must not drop what we want counted
     rate = sent / (time.monotonic() - t_flood)
+    # The flood must land during the flight, however fast this machine runs either.
+    flown_during_flood = [t.header.timestamp for t in decodable(bus, "MOLA.SIM_TICK",
+                                                                  auvlcm.sim_tick_t)]
     end_us = steps * 50_000
     # The clean run's own duration sets the wait: a loaded machine is slow, not wrong.
     bus.wait_for(lambda: any(t.header.timestamp >= end_us for t in decodable(
@@ -164,7 +167,9 @@ def test_garbage_on_every_channel_changes_nothing(procs, lcm_url):
           f"controller "
           f"counted {rejected} rejected of the {to_controller} sent to its channels; "
           f"trajectory identical to the clean run ({dirty_s:.1f} s against {clean_s:.1f} s clean)")
-    assert rejected >= 0.9 * to_controller and rate >= 1000
+    assert rejected >= 0.9 * to_controller
+    steps_in_flood = len(set(flown_during_flood))
+    assert steps_in_flood >= 100, f"only {steps_in_flood} control steps during the flood"
     for p in procs.procs:
         assert p.poll() is None, f"{p.args} died"
 
@@ -261,20 +266,17 @@ def _record_mission(procs, lcm_url, log):
     time.sleep(1.0)  # more than the logger's 100 ms flush interval
     stop_recorder(logger)
     procs.stop_all()
+    types = {t._get_packed_fingerprint(): t for t in (
+        navlcm.odometry_light_t, auvlcm.sim_tick_t, auvlcm.thruster_pwm_t, auvlcm.power_t,
+        auvlcm.controller_status_t, senlcm.imu_t, senlcm.dvl_t, senlcm.depth_t,
+        auvlcm.sim_reset_t)}
     seqs: dict[str, list[int]] = {}
     total = 0
     for ev in lcm.EventLog(str(log), "r"):
         total += 1
-        if ev.channel in ("LCM_SELF_TEST",):
-            continue
-        for t in (navlcm.odometry_light_t, auvlcm.sim_tick_t, auvlcm.thruster_pwm_t,
-                  auvlcm.power_t, auvlcm.controller_status_t, senlcm.imu_t, senlcm.dvl_t,
-                  senlcm.depth_t, auvlcm.sim_reset_t):
-            try:
-                seqs.setdefault(ev.channel, []).append(t.decode(ev.data).header.sequence)
-                break
-            except Exception:
-                continue
+        t = types.get(ev.data[:8])  # an LCM message starts with its type's fingerprint
+        if t is not None:
+            seqs.setdefault(ev.channel, []).append(t.decode(ev.data).header.sequence)
     # Missing sequence numbers per channel. A repeat is not a loss: the controller
     # re-sends its identical answer (same sequence) when lockstep re-publishes a tick.
     gaps = {ch: int(max(s) - min(s) + 1 - len(set(s))) for ch, s in seqs.items() if s}

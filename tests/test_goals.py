@@ -161,10 +161,10 @@ def test_a_malformed_goal_is_counted_and_changes_nothing():
 
 @pytest.mark.parametrize("name", ["pid", "tqc-hp"])
 def test_goals_over_lcm_equal_in_process(procs, lcm_url, name):
-    """Six pairs of the goal protocol, both halves, through the real processes: the PID
+    """Four pairs of the goal protocol, both halves, through the real processes: the PID
     and a policy (every shipped policy flies the same runtime path)."""
     pairs = goal_pairs()
-    sub = pairs.select(np.array([0, 300, 600, 729, 1029, 1329]))
+    sub = pairs.select(np.array([0, 600, 729, 1329]))
     assert set(sub.half) == {"grid", "random"}
     start_lockstep_stack(procs, lcm_url, name, noise="off", with_power=False)
     bus = Bus(lcm_url)

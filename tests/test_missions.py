@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 from conftest import PYTHON, ROOT, fresh_lcm_url, run_cli
 
+from auvstack.errors import ConfigError
 from auvstack.rotations import euler_to_quat
 from mission_runner.mission_file import load_mission
 from mission_runner.runner import LegTracker
@@ -58,13 +59,21 @@ waypoints:
     ("current: [3, 0]\nwaypoints:\n  - {position: [0, 0, 4]}\n", "current"),
     ("home: {yaw_deg: 0}\nwaypoints:\n  - {position: [0, 0, 4]}\n", "home.position"),
 ])
-def test_a_bad_mission_file_exits_2_with_one_line_naming_it(tmp_path, text, needle):
+def test_a_bad_mission_file_is_refused_naming_the_file_and_field(tmp_path, text, needle):
     path = write(tmp_path, text)
+    with pytest.raises(ConfigError) as err:
+        load_mission(path)
+    assert str(path) in str(err.value) and needle in str(err.value), str(err.value)
+    assert "\n" not in str(err.value)
+
+
+def test_a_bad_mission_file_exits_2_with_one_line_naming_it(tmp_path):
+    path = write(tmp_path, "waypoints:\n  - {position: [0, 0, .nan]}\n")
     for module in ("mission_runner", "mission_runner.fly"):
         r = run_cli("-m", module, str(path))
         lines = r.stderr.strip().splitlines()
         assert r.returncode == 2 and len(lines) == 1, r.stderr
-        assert str(path) in lines[0] and needle in lines[0], lines[0]
+        assert str(path) in lines[0] and "waypoints[0].position[2]" in lines[0], lines[0]
 
 
 def test_home_is_the_files_home_else_its_start_else_where_the_mission_began(tmp_path):

@@ -101,7 +101,7 @@ def test_a_killed_smoke_sweep_resumes_without_running_a_finished_trial_again(pro
     first = procs.start(*cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.monotonic() + 300  # a slow machine's Ray start and first trial
     while not list(out.glob("*/*/result.json")) and time.monotonic() < deadline:
-        time.sleep(0.5)
+        time.sleep(0.1)
     done = list(out.glob("*/*/result.json"))
     assert done, "no trial finished"
     os.killpg(first.pid, signal.SIGKILL)
@@ -180,14 +180,15 @@ def test_group_metrics_reduces_each_case_group_to_its_worst_case_and_says_each_c
 
 
 def test_finished_only_tables_the_finished_trials_and_ship_copies_the_table(tmp_path,
-                                                                          monkeypatch):
+                                                                          monkeypatch, capsys):
     import learning.sweep as sweep_module
 
     path = write(tmp_path, "name: part\nbase: learning/recipes/tqc_hp.yaml\n"
                            "seeds: [1, 2, 3]\n")
     out = tmp_path / "out"
-    r = run_cli("-m", "learning.sweep", str(path), "--out", str(out), "--finished-only")
-    assert r.returncode == 2 and "no trial" in r.stderr and len(r.stderr.splitlines()) == 1
+    assert sweep_module.main([str(path), "--out", str(out), "--finished-only"]) == 2
+    err = capsys.readouterr().err
+    assert "no trial" in err and len(err.splitlines()) == 1
     grid = {m: 0.3 for m in sweep_module.METRICS}
     for seed in (1, 3):  # seed 2 still training: no result.json
         (out / "part" / f"base-seed{seed}").mkdir(parents=True)
@@ -208,14 +209,15 @@ def test_finished_only_tables_the_finished_trials_and_ship_copies_the_table(tmp_
     ("seeds: [1]\n", "base-seed1=runs/no-such-run", "no policy.safetensors in runs/no-such-run"),
     ("seeds: [1]\n", "base-seed1", "expected TRIAL=POLICY"),
 ])
-def test_adopt_refuses_a_run_of_another_seed_or_recipe_with_one_line(tmp_path, text, spec,
-                                                                     needle):
+def test_adopt_refuses_a_run_of_another_seed_or_recipe_with_one_line(tmp_path, capsys, text,
+                                                                     spec, needle):
+    from learning import sweep
+
     path = write(tmp_path, "base: learning/recipes/tqc_hp.yaml\n" + text)
     out = tmp_path / "out"
-    r = run_cli("-m", "learning.sweep", str(path), "--out", str(out), "--adopt", spec,
-                "--finished-only")
-    lines = r.stderr.strip().splitlines()
-    assert r.returncode == 2 and len(lines) == 1, r.stderr
+    assert sweep.main([str(path), "--out", str(out), "--adopt", spec, "--finished-only"]) == 2
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert len(lines) == 1, lines
     assert needle in lines[0] and "--adopt" in lines[0]
     assert not list(out.glob("*/*/result.json"))
 
@@ -257,14 +259,16 @@ def test_a_training_run_folder_is_adopted_from_its_meta_json_without_its_checkpo
     assert json.loads((folder / "result.json").read_text())["adopted"] == str(run)
 
 
-def test_adopt_refuses_a_run_whose_meta_json_has_no_config_with_one_line(tmp_path):
+def test_adopt_refuses_a_run_whose_meta_json_has_no_config_with_one_line(tmp_path, capsys):
+    from learning import sweep
+
     run = _training_run_folder(tmp_path, lambda meta: {k: v for k, v in meta.items()
                                                        if k != "config"})
     path = write(tmp_path, "base: learning/recipes/tqc_hp.yaml\nseeds: [1]\n")
-    r = run_cli("-m", "learning.sweep", str(path), "--out", str(tmp_path / "out"),
-                "--adopt", f"base-seed1={run}", "--finished-only")
-    lines = r.stderr.strip().splitlines()
-    assert r.returncode == 2 and len(lines) == 1, r.stderr
+    assert sweep.main([str(path), "--out", str(tmp_path / "out"), "--adopt",
+                       f"base-seed1={run}", "--finished-only"]) == 2
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert len(lines) == 1, lines
     assert "meta.json has no training config" in lines[0] and "--adopt" in lines[0]
 
 
