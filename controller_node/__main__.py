@@ -73,9 +73,10 @@ def build_parser() -> OneLineArgumentParser:
     p.add_argument("--allow-vehicle-mismatch", action="store_true",
                    help="fly a policy trained for another vehicle (a warning, not a refusal)")
     p.add_argument("--unproven", choices=["refuse", "allow"], default="refuse",
-                   help="on dead reckoning, a policy whose robustness card is missing or "
-                        "below 99 %% settled in a case group: refuse it (exit 2, default) or "
-                        "fly it with a warning (controller_node/card.py)")
+                   help="on dead reckoning, a policy whose robustness card is missing, "
+                        "below 99 %% settled in a case group or short of its objective's "
+                        "targets against the PID: refuse it (exit 2, default) or fly it with "
+                        "a warning (controller_node/card.py)")
     p.add_argument("--allow-unproven", dest="unproven", action="store_const", const="allow",
                    help="the same as --unproven allow")
     p.add_argument("--compensate-delay", default=AUTO, metavar="SECONDS",

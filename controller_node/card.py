@@ -5,14 +5,17 @@ by the ship command (``make ship-policy``, ``make card``; ``evaluation.card`` wr
 
 Per case group the card holds the settled share of its worst case and the worst final
 hold (the largest mean final position and attitude error of a case's settled episodes),
-with the vehicle flown, the seeds and the command that produced it. It also holds the
-fingerprint of what flew (the weights and the residual base, :func:`flight_fingerprint`):
-a card copied onto another policy does not vouch for it.
+with the vehicle flown, the seeds and the command that produced it. It holds the policy's
+Table II means on the vehicle's grid (the nominal case) beside the vehicle's tuned PID's,
+and so whether the policy meets its objective's targets (:class:`Performance`). It also
+holds the fingerprint of what flew (the weights and the residual base,
+:func:`flight_fingerprint`): a card copied onto another policy does not vouch for it.
 
 On dead reckoning, as on a vehicle, controller_node refuses a policy whose card is
-missing, is for another vehicle or other weights, or settles below
-:data:`PROVEN_SETTLED` in any group (:func:`unproven_reason`); ``--allow-unproven``
-flies it anyway with a warning. On ground truth (the simulator) it flies anything.
+missing, is for another vehicle or other weights, settles below :data:`PROVEN_SETTLED` in
+any group, or misses its objective's targets against the PID (:func:`unproven_reason`);
+``--allow-unproven`` flies it anyway with a warning. On ground truth (the simulator) it
+flies anything.
 """
 
 from __future__ import annotations
@@ -28,6 +31,15 @@ from auvstack.errors import ConfigError
 CARD_KEY = "robustness_card"
 #: The settled share every case group must reach for a policy to fly on a vehicle
 PROVEN_SETTLED = 0.99
+#: A policy's objective, by the reward it was trained on (the paper's Eqs. 13-14)
+OBJECTIVES = {"tqc-hp": "precision", "tqc-ea": "energy"}
+#: The energy objective: at least this much less mean power than the tuned PID ...
+ENERGY_SAVING = 0.25
+#: ... with each axis's position RMSE at most this much above the PID's
+POSITION_SLACK = 0.20
+#: The Table II means a card holds for the policy and for the PID
+PERFORMANCE_KEYS = ("rmse_x", "rmse_y", "rmse_z", "rmse_theta", "settling_time_s",
+                    "mean_power_w")
 
 
 def flight_fingerprint(policy) -> str:
@@ -57,12 +69,75 @@ class GroupResult:
 
 
 @dataclass(frozen=True)
+class Performance:
+    """The policy against the vehicle's tuned PID on the vehicle's grid (nominal model,
+    ground truth, noise off; Table II's means). ``precision`` must beat the PID in z, θ
+    and t_s; ``energy`` must draw at least :data:`ENERGY_SAVING` less mean power with each
+    position RMSE within +:data:`POSITION_SLACK` of the PID's."""
+
+    objective: str  # a value of OBJECTIVES
+    policy: dict  # PERFORMANCE_KEYS -> the policy's mean
+    pid: dict  # the same for the tuned PID
+
+    def change(self, key: str) -> float:
+        """The policy's relative change against the PID in ``key`` (−0.25: 25 % lower)."""
+        return self.policy[key] / self.pid[key] - 1.0
+
+    def misses(self) -> list[str]:
+        """The targets missed, each with its measured change; empty if every one is met."""
+        def pct(key: str) -> str:
+            return f"{100 * self.change(key):+.1f} %"
+
+        if self.objective == "precision":
+            return [f"{label} {pct(key)} (must be lower)" for key, label in
+                    (("rmse_z", "z"), ("rmse_theta", "θ"), ("settling_time_s", "t_s"))
+                    if not self.policy[key] < self.pid[key]]
+        out = []
+        if not self.change("mean_power_w") <= -ENERGY_SAVING:
+            out.append(f"power {pct('mean_power_w')} (must be {-100 * ENERGY_SAVING:g} % "
+                       f"or lower)")
+        out += [f"{axis} RMSE {pct(f'rmse_{axis}')} (at most +{100 * POSITION_SLACK:g} %)"
+                for axis in "xyz" if not self.change(f"rmse_{axis}") <= POSITION_SLACK]
+        return out
+
+    def to_dict(self) -> dict:
+        return {"objective": self.objective, "policy": self.policy, "pid": self.pid}
+
+    @classmethod
+    def from_dict(cls, raw, fail) -> Performance:
+        if not isinstance(raw, dict) or raw.get("objective") not in OBJECTIVES.values():
+            fail("performance.objective", f"expected one of {', '.join(OBJECTIVES.values())}")
+        tables = {}
+        for who in ("policy", "pid"):
+            table = raw.get(who)
+            if not isinstance(table, dict):
+                fail(f"performance.{who}", "missing or not a mapping")
+            try:
+                tables[who] = {k: float(table[k]) for k in PERFORMANCE_KEYS}
+            except (KeyError, TypeError, ValueError) as err:
+                fail(f"performance.{who}", f"needs {', '.join(PERFORMANCE_KEYS)} ({err})")
+            if not all(v > 0 and math.isfinite(v) for v in tables[who].values()):
+                fail(f"performance.{who}", "every mean must be finite and > 0")
+        return cls(raw["objective"], tables["policy"], tables["pid"])
+
+
+def objective_of(policy) -> str:
+    """The policy's objective by its training reward (``config.env.reward``)."""
+    reward = (policy.metadata.get("config") or {}).get("env", {}).get("reward")
+    if reward not in OBJECTIVES:
+        raise ConfigError(f"config.env.reward: {reward!r} names no objective (expected one "
+                          f"of {', '.join(OBJECTIVES)})", source=policy.source)
+    return OBJECTIVES[reward]
+
+
+@dataclass(frozen=True)
 class RobustnessCard:
     vehicle: dict  # the vehicle's identity (name, fingerprint) the protocol flew
     flight: str  # flight_fingerprint of the policy that flew it
     seeds: dict  # name -> seed: the training seed and the protocol's own
     command: str  # the command that produced the evaluation
     groups: tuple[GroupResult, ...]
+    performance: Performance
 
     def weakest(self) -> GroupResult:
         return min(self.groups, key=lambda g: g.settled)
@@ -71,12 +146,27 @@ class RobustnessCard:
         """The largest hold over the groups: (m, rad)."""
         return (max(g.hold_m for g in self.groups), max(g.hold_rad for g in self.groups))
 
+    def shortfall(self) -> str | None:
+        """None if the card proves its policy (every group settled at least
+        :data:`PROVEN_SETTLED`, every target of its objective met); otherwise why not, in
+        a few words naming the worst case or the targets missed."""
+        worst = self.weakest()
+        if worst.settled < PROVEN_SETTLED:
+            return (f"settles {100 * worst.settled:.1f} % in '{worst.worst_case}' "
+                    f"({worst.group}), below {100 * PROVEN_SETTLED:g} %")
+        misses = self.performance.misses()
+        if misses:
+            return (f"misses its {self.performance.objective} targets against the PID: "
+                    + ", ".join(misses))
+        return None
+
     def proven(self) -> bool:
-        return all(g.settled >= PROVEN_SETTLED for g in self.groups)
+        return self.shortfall() is None
 
     def to_dict(self) -> dict:
         return {"vehicle": self.vehicle, "flight": self.flight, "seeds": self.seeds,
-                "command": self.command, "groups": [g.to_dict() for g in self.groups]}
+                "command": self.command, "groups": [g.to_dict() for g in self.groups],
+                "performance": self.performance.to_dict()}
 
     @classmethod
     def from_dict(cls, raw, source: str) -> RobustnessCard:
@@ -107,7 +197,8 @@ class RobustnessCard:
             if not 0.0 <= result.settled <= 1.0 or math.isnan(result.settled):
                 fail(f"groups[{i}].settled", f"{g['settled']} is not a share in [0, 1]")
             groups.append(result)
-        return cls(raw["vehicle"], raw["flight"], raw["seeds"], raw["command"], tuple(groups))
+        return cls(raw["vehicle"], raw["flight"], raw["seeds"], raw["command"], tuple(groups),
+                   Performance.from_dict(raw.get("performance"), fail))
 
 
 def card_of(policy) -> RobustnessCard | None:
@@ -117,9 +208,9 @@ def card_of(policy) -> RobustnessCard | None:
 
 
 def unproven_reason(policy, vehicle) -> str | None:
-    """None if the policy's card proves it on ``vehicle`` (every group settled at least
-    :data:`PROVEN_SETTLED`, the card's vehicle and flight this policy's); otherwise one
-    line that says why, naming the worst case."""
+    """None if the policy's card proves it on ``vehicle`` (:meth:`RobustnessCard.shortfall`,
+    the card's vehicle and flight this policy's); otherwise one line that says why, naming
+    the worst case or the targets missed."""
     card = card_of(policy)
     if card is None:
         return "it has no robustness card (make card writes one)"
@@ -128,8 +219,5 @@ def unproven_reason(policy, vehicle) -> str | None:
                 f"({card.vehicle.get('fingerprint', '?')}), not {vehicle.name}")
     if card.flight != flight_fingerprint(policy):
         return "its robustness card was written for other weights (make card rewrites it)"
-    if card.proven():
-        return None
-    worst = card.weakest()
-    return (f"its robustness card settles {100 * worst.settled:.1f} % in '{worst.worst_case}' "
-            f"({worst.group}), below {100 * PROVEN_SETTLED:g} %")
+    shortfall = card.shortfall()
+    return None if shortfall is None else f"its robustness card {shortfall}"

@@ -30,11 +30,16 @@ from auvstack.cli import OneLineArgumentParser, run_main
 from auvstack.errors import ConfigError
 from controller_node.card import (
     CARD_KEY,
+    ENERGY_SAVING,
+    PERFORMANCE_KEYS,
+    POSITION_SLACK,
     PROVEN_SETTLED,
     GroupResult,
+    Performance,
     RobustnessCard,
     card_of,
     flight_fingerprint,
+    objective_of,
 )
 from controller_node.controllers import POLICY_NAMES, shipped_policy_path
 from controller_node.policy_export import MLPPolicy, restamp
@@ -43,6 +48,7 @@ from controller_node.policy_export import MLPPolicy, restamp
 CARD_DOCS = ("README.md", "docs/vehicle.md")
 VEHICLES = ("mola", "bluerov2_heavy")
 PROTOCOL_COMMAND = "python -m evaluation.card"
+NOMINAL_CASE = "nominal"  # the robustness protocol's case on the vehicle's own model
 
 
 def _plain(x):
@@ -71,9 +77,10 @@ def robustness_record(by_name: dict[str, list[dict]], vehicle, command: str) -> 
 
 
 def card_from_cases(results: list[dict], vehicle_identity: dict, flight: str, seeds: dict,
-                    command: str) -> RobustnessCard:
+                    command: str, objective: str, pid: dict) -> RobustnessCard:
     """Reduce per-case results (``evaluation.robustness.fly_every_case``) to the card: per
-    group the settled share of its worst case and the worst mean final hold."""
+    group the settled share of its worst case and the worst mean final hold; the nominal
+    case's Table II means against the PID's (``pid``, :func:`pid_performance`)."""
     by_group: dict[str, list[dict]] = {}
     for r in results:
         by_group.setdefault(r["group"], []).append(r)
@@ -85,7 +92,24 @@ def card_from_cases(results: list[dict], vehicle_identity: dict, flight: str, se
             group, worst["settled"] / worst["episodes"], worst["case"],
             max((float(r["final_m"]) for r in held), default=float("nan")),
             max((float(r["final_rad"]) for r in held), default=float("nan"))))
-    return RobustnessCard(vehicle_identity, flight, seeds, command, tuple(groups))
+    nominal = next((r for r in results if r["case"] == NOMINAL_CASE), None)
+    if nominal is None:
+        raise ConfigError(f"the robustness results hold no '{NOMINAL_CASE}' case: the card "
+                          f"needs its Table II means")
+    performance = Performance(objective, {k: float(_plain(nominal[k])) for k in
+                                          PERFORMANCE_KEYS}, pid)
+    return RobustnessCard(vehicle_identity, flight, seeds, command, tuple(groups), performance)
+
+
+def pid_performance(vehicle) -> dict:
+    """The vehicle's tuned PID's Table II means on its grid: the robustness protocol's
+    nominal case, flown now (a couple of seconds)."""
+    from evaluation.robustness import cases, fly
+    from power_monitor.model import PowerModel
+
+    nominal = next(c for c in cases(vehicle) if c.label == NOMINAL_CASE)
+    r = fly(nominal, "pid", PowerModel(vehicle.supply_voltage), vehicle)
+    return {k: float(_plain(r[k])) for k in PERFORMANCE_KEYS}
 
 
 def protocol_seeds(policy: MLPPolicy) -> dict:
@@ -100,14 +124,15 @@ def card_from_protocol(path: Path, vehicle, say=print) -> RobustnessCard:
     from evaluation.robustness import fly_every_case
 
     policy = MLPPolicy.load(path)
+    objective = objective_of(policy)
     results = fly_every_case(str(path), vehicle, lambda line: say(f"{path.parent.name}: {line}"))
     shown = path.relative_to(REPO_ROOT) if path.is_relative_to(REPO_ROOT) else path
     command = f"{PROTOCOL_COMMAND} {shown} --vehicle {vehicle.name.lower()}"
     return card_from_cases(results, vehicle.identity(), flight_fingerprint(policy),
-                           protocol_seeds(policy), command)
+                           protocol_seeds(policy), command, objective, pid_performance(vehicle))
 
 
-def card_from_record(path: Path, record: dict, source: str) -> RobustnessCard | None:
+def card_from_record(path: Path, record: dict, source: str, vehicle) -> RobustnessCard | None:
     """The card of the policy file ``path`` from a ``robustness.json`` record, None if the
     record holds no controller that flew this policy (its flight fingerprint)."""
     policy = MLPPolicy.load(path)
@@ -115,7 +140,8 @@ def card_from_record(path: Path, record: dict, source: str) -> RobustnessCard | 
     for entry in record.get("controllers", {}).values():
         if entry.get("flight") == flight:
             return card_from_cases(entry["cases"], record["vehicle"], flight,
-                                   protocol_seeds(policy), record["command"])
+                                   protocol_seeds(policy), record["command"],
+                                   objective_of(policy), pid_performance(vehicle))
     return None
 
 
@@ -152,7 +178,7 @@ def card_for(path: Path, vehicle, records: list[tuple[str, dict]], say=print) ->
     if not records:
         return card_from_protocol(path, vehicle, say)
     for source, record in records:
-        card = card_from_record(path, record, source)
+        card = card_from_record(path, record, source, vehicle)
         if card is not None:
             return card
     raise ConfigError(f"no controller in {', '.join(s for s, _ in records)} flew this policy "
@@ -166,50 +192,82 @@ def shipped_policies() -> list[tuple[str, str, Path]]:
             if shipped_policy_path(n, v).is_file()]
 
 
+def against_pid(card: RobustnessCard) -> str:
+    """The card's objective and its measured changes against the PID, in one cell."""
+    perf = card.performance
+
+    def pct(key: str) -> str:
+        return f"{100 * perf.change(key):+.1f} %"
+
+    if perf.objective == "precision":
+        figures = f"z {pct('rmse_z')}, θ {pct('rmse_theta')}, t_s {pct('settling_time_s')}"
+    else:
+        figures = (f"power {pct('mean_power_w')}, RMSE x / y / z {pct('rmse_x')} / "
+                   f"{pct('rmse_y')} / {pct('rmse_z')}")
+    return f"{perf.objective}: {figures}{'' if not perf.misses() else ' (short)'}"
+
+
+def verdict(card: RobustnessCard | None) -> str:
+    """Whether controller_node flies the policy on dead reckoning, and if not, in brief why."""
+    if card is None:
+        return "refused: no card"
+    weakest = card.weakest()
+    if weakest.settled < PROVEN_SETTLED:
+        return f"refused: {100 * weakest.settled:.1f} % in {weakest.worst_case}"
+    return "refused: short of its targets" if card.performance.misses() else "flies"
+
+
+CARDS_RULE = (f"a policy below {100 * PROVEN_SETTLED:g} % settled in any case group's worst "
+              f"case, or short of its objective's targets against the vehicle's tuned PID on "
+              f"its grid (precision: lower z and θ RMSE and t_s; energy: ≥ "
+              f"{100 * ENERGY_SAVING:g} % less power with each position RMSE within "
+              f"+{100 * POSITION_SLACK:g} %), is refused on dead reckoning, as on a vehicle")
+
+
 def cards_table(vehicle_name: str) -> str:
     """The markdown table of a vehicle's shipped policies' cards: settled share per group
-    (worst case), worst final hold, and whether controller_node flies it on a vehicle."""
+    (worst case), worst final hold, the targets against the PID, and whether
+    controller_node flies it on a vehicle."""
     rows = [(n, card_of(MLPPolicy.load(p))) for v, n, p in shipped_policies()
             if v == vehicle_name]
     groups = list(dict.fromkeys(g.group for _, c in rows if c for g in c.groups))
-    lines = ["| policy | " + " | ".join(groups) + " | worst hold (m / rad) | on a vehicle |",
-             "|---|" + "---|" * (len(groups) + 2)]
+    lines = ["| policy | " + " | ".join(groups)
+             + " | worst hold (m / rad) | against the PID | on a vehicle |",
+             "|---|" + "---|" * (len(groups) + 3)]
     for name, card in rows:
         if card is None:
             lines.append(f"| `{name}` | " + " | ".join("–" for _ in groups)
-                         + " | – | refused: no card |")
+                         + f" | – | – | {verdict(card)} |")
             continue
         by = {g.group: g for g in card.groups}
         cells = [f"{100 * by[g].settled:.1f} %" if g in by else "–" for g in groups]
         hold_m, hold_rad = card.worst_hold()
-        verdict = "flies" if card.proven() else (
-            f"refused: {100 * card.weakest().settled:.1f} % in {card.weakest().worst_case}")
-        lines.append(f"| `{name}` | " + " | ".join(cells)
-                     + f" | {hold_m:.3f} / {hold_rad:.3f} | {verdict} |")
+        lines.append(f"| `{name}` | " + " | ".join(cells) + f" | {hold_m:.3f} / "
+                     f"{hold_rad:.3f} | {against_pid(card)} | {verdict(card)} |")
     return (f"Settled share of each group's worst case, from the policies' robustness cards "
-            f"(`make cards` regenerates this table; a policy below {100 * PROVEN_SETTLED:g} % "
-            f"in any group is refused on dead reckoning):\n\n" + "\n".join(lines) + "\n")
+            f"(`make cards` regenerates this table); {CARDS_RULE}:\n\n"
+            + "\n".join(lines) + "\n")
 
 
 def cards_summary() -> str:
     """The README's table: one row per shipped policy of either vehicle, its weakest case
-    group, worst final hold and whether controller_node flies it on a vehicle."""
-    lines = ["| vehicle | policy | weakest group: settled | worst hold (m / rad) | on a vehicle |",
-             "|---|---|---|---|---|"]
+    group, worst final hold, the targets against the PID and whether controller_node flies
+    it on a vehicle."""
+    lines = ["| vehicle | policy | weakest group: settled | worst hold (m / rad) | "
+             "against the PID | on a vehicle |", "|---|---|---|---|---|---|"]
     for vehicle_name, name, path in shipped_policies():
         card = card_of(MLPPolicy.load(path))
         if card is None:
-            lines.append(f"| {vehicle_name} | `{name}` | – | – | refused: no card |")
+            lines.append(f"| {vehicle_name} | `{name}` | – | – | – | {verdict(card)} |")
             continue
         weakest = card.weakest()
         hold_m, hold_rad = card.worst_hold()
         where = "every group" if weakest.settled == 1.0 else weakest.group
         lines.append(f"| {vehicle_name} | `{name}` | {where}: "
                      f"{100 * weakest.settled:.1f} % | {hold_m:.3f} / {hold_rad:.3f} | "
-                     f"{'flies' if card.proven() else 'refused'} |")
-    return (f"From the policies' robustness cards (`make cards` regenerates this table): a "
-            f"policy below {100 * PROVEN_SETTLED:g} % settled in any case group's worst case "
-            f"is refused on dead reckoning, as on a vehicle.\n\n" + "\n".join(lines) + "\n")
+                     f"{against_pid(card)} | {'flies' if card.proven() else 'refused'} |")
+    return (f"From the policies' robustness cards (`make cards` regenerates this table): "
+            f"{CARDS_RULE}.\n\n" + "\n".join(lines) + "\n")
 
 
 def card_block(name: str) -> str:
@@ -279,9 +337,11 @@ def main(argv=None) -> int:
             card = card_for(path, vehicle, records)
             write_card(path, card)
             weakest = card.weakest()
-            print(f"card: {path.parent.name}: {'proven' if card.proven() else 'unproven'}, "
-                  f"weakest {weakest.group} {100 * weakest.settled:.1f} % "
-                  f"({weakest.worst_case})")
+            shortfall = card.shortfall()
+            print(f"card: {path.parent.name}: "
+                  f"{'proven' if shortfall is None else 'unproven: ' + shortfall}; weakest "
+                  f"{weakest.group} {100 * weakest.settled:.1f} % ({weakest.worst_case}); "
+                  f"{against_pid(card)}")
         if args.tables:
             stale = rewrite_tables(args.check)
             if args.check and stale:

@@ -19,6 +19,7 @@ from controller_node.card import (
     RobustnessCard,
     card_of,
     flight_fingerprint,
+    objective_of,
     unproven_reason,
 )
 from controller_node.controllers import shipped_policy_path
@@ -29,10 +30,16 @@ MOLA = load_vehicle("mola")
 BLUEROV = load_vehicle("bluerov2_heavy")
 
 
-def case(label, group, settled, final_m=0.02, final_rad=0.003, episodes=729):
+#: Table II means of a PID, and of a policy that beats it in z, θ and t_s
+PID = {"rmse_x": 0.35, "rmse_y": 0.35, "rmse_z": 0.13, "rmse_theta": 0.22,
+       "settling_time_s": 3.9, "mean_power_w": 85.0}
+BETTER = {**PID, "rmse_z": 0.12, "rmse_theta": 0.21, "settling_time_s": 3.8}
+
+
+def case(label, group, settled, final_m=0.02, final_rad=0.003, episodes=729, means=BETTER):
     return {"case": label, "group": group, "settled": settled, "episodes": episodes,
             "final_m": final_m if settled else float("nan"),
-            "final_rad": final_rad if settled else float("nan")}
+            "final_rad": final_rad if settled else float("nan"), **means}
 
 
 def policy_copy(tmp_path, name="tqc-hp", vehicle=BLUEROV, card: dict | None = None):
@@ -46,10 +53,11 @@ def policy_copy(tmp_path, name="tqc-hp", vehicle=BLUEROV, card: dict | None = No
     return dest
 
 
-def card_for(path, vehicle, results):
+def card_for(path, vehicle, results, pid=PID):
     policy = MLPPolicy.load(path)
     return cards.card_from_cases(results, vehicle.identity(), flight_fingerprint(policy),
-                                 cards.protocol_seeds(policy), "make eval ARGS=--robustness")
+                                 cards.protocol_seeds(policy), "make eval ARGS=--robustness",
+                                 objective_of(policy), pid)
 
 
 def test_the_card_reduces_each_group_to_its_worst_case_and_its_worst_hold(tmp_path):
@@ -92,12 +100,45 @@ def test_controller_node_proves_a_policy_only_by_a_card_for_this_vehicle_and_the
     assert "other weights" in unproven_reason(MLPPolicy.load(other), BLUEROV)
 
 
+@pytest.mark.parametrize("name, means, missed", [
+    ("tqc-hp", BETTER, None),
+    ("tqc-hp", {**BETTER, "rmse_z": 0.1326}, "precision targets against the PID: z +2.0 % "
+                                               "(must be lower)"),
+    ("tqc-hp", {**BETTER, "settling_time_s": 3.9, "rmse_theta": 0.23},
+     "θ +4.5 % (must be lower), t_s +0.0 % (must be lower)"),
+    ("tqc-ea", {**PID, "mean_power_w": 0.74 * 85.0, "rmse_x": 1.19 * 0.35}, None),
+    ("tqc-ea", {**PID, "mean_power_w": 0.76 * 85.0}, "energy targets against the PID: "
+                                                     "power -24.0 % (must be -25 % or lower)"),
+    ("tqc-ea", {**PID, "mean_power_w": 0.7 * 85.0, "rmse_y": 1.25 * 0.35},
+     "y RMSE +25.0 % (at most +20 %)"),
+])
+def test_a_policy_short_of_its_objectives_targets_against_the_pid_is_refused(
+        tmp_path, name, means, missed):
+    """Precision (a tqc-hp reward) must beat the PID in z, θ and t_s; energy (tqc-ea) must
+    draw 25 % less power with each position RMSE within +20 %."""
+    path = policy_copy(tmp_path, name)
+    card = card_for(path, BLUEROV, [case("nominal", "nominal", 729, means=means)])
+    assert card.performance.objective == {"tqc-hp": "precision", "tqc-ea": "energy"}[name]
+    cards.write_card(path, card)
+    reason = unproven_reason(MLPPolicy.load(path), BLUEROV)
+    if missed is None:
+        assert reason is None and card.proven()
+    else:
+        assert reason.startswith("its robustness card misses its ") and missed in reason
+        assert "refused: short of its targets" == cards.verdict(card)
+
+
 @pytest.mark.parametrize("field, value, needle", [
     ("groups", [], "groups: empty"),
     ("groups", [{"group": "nominal", "settled": 1.5, "worst_case": "nominal",
                  "hold_m": 0.0, "hold_rad": 0.0}], "groups[0].settled"),
     ("groups", [{"group": "nominal"}], "groups[0]: needs"),
     ("flight", 7, "flight: missing or not a str"),
+    ("performance", None, "performance.objective"),
+    ("performance", {"objective": "energy", "policy": BETTER, "pid": {"rmse_x": 1}},
+     "performance.pid: needs"),
+    ("performance", {"objective": "energy", "policy": {**BETTER, "rmse_z": float("nan")},
+                     "pid": PID}, "performance.policy: every mean"),
 ])
 def test_a_malformed_card_is_refused_naming_the_file_and_field(tmp_path, field, value, needle):
     path = policy_copy(tmp_path)
@@ -187,6 +228,7 @@ def test_make_card_writes_the_card_into_the_file_and_meta_json(tmp_path):
     r = run_cli("-m", "evaluation.card", str(path), "--vehicle", "bluerov2_heavy",
                 "--robustness", str(tmp_path / "rob.json"))
     assert r.returncode == 0, r.stderr
-    assert "unproven, weakest nominal 96.0 % (nominal)" in r.stdout
+    assert "unproven: settles 96.0 % in 'nominal' (nominal), below 99 %" in r.stdout
+    assert "weakest nominal 96.0 % (nominal); precision: z " in r.stdout
     assert json.loads((path.parent / "meta.json").read_text())[CARD_KEY] == \
         card_of(MLPPolicy.load(path)).to_dict()
