@@ -101,15 +101,21 @@ def card_from_cases(results: list[dict], vehicle_identity: dict, flight: str, se
     return RobustnessCard(vehicle_identity, flight, seeds, command, tuple(groups), performance)
 
 
+_PID_PERFORMANCE: dict[str, dict] = {}  # vehicle fingerprint -> the PID's means
+
+
 def pid_performance(vehicle) -> dict:
     """The vehicle's tuned PID's Table II means on its grid: the robustness protocol's
-    nominal case, flown now (a couple of seconds)."""
+    nominal case, flown once per vehicle file (a couple of seconds)."""
     from evaluation.robustness import cases, fly
     from power_monitor.model import PowerModel
 
-    nominal = next(c for c in cases(vehicle) if c.label == NOMINAL_CASE)
-    r = fly(nominal, "pid", PowerModel(vehicle.supply_voltage), vehicle)
-    return {k: float(_plain(r[k])) for k in PERFORMANCE_KEYS}
+    key = vehicle.identity()["fingerprint"]
+    if key not in _PID_PERFORMANCE:
+        nominal = next(c for c in cases(vehicle) if c.label == NOMINAL_CASE)
+        r = fly(nominal, "pid", PowerModel(vehicle.supply_voltage), vehicle)
+        _PID_PERFORMANCE[key] = {k: float(_plain(r[k])) for k in PERFORMANCE_KEYS}
+    return dict(_PID_PERFORMANCE[key])
 
 
 def protocol_seeds(policy: MLPPolicy) -> dict:

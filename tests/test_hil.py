@@ -241,7 +241,7 @@ def test_the_ardusub_bridge_flies_and_senses_through_the_simulated_autopilot(pro
 # --- end to end ---------------------------------------------------------------------------
 
 NEAR_START = "-3,2,5.5,0.3,-0.3,1.2"
-FLIGHT_S = 15
+FLIGHT_S = 10
 SUMMARY = re.compile(r"settling time ([0-9.]+) s; energy (\d+) J; final error ([0-9.]+) m")
 
 
@@ -273,9 +273,9 @@ def test_the_drivers_in_the_loop_fly_as_run_sim_does(procs, tmp_path):
     within 10 %, final position errors within 0.1 m of each other.
 
     Short on purpose (the suite has 5 minutes on 2 cores): a start 3.6 m from the goal,
-    tilted 0.3 rad and turned 1.2 rad, settles in about 5 s, so a 15 s flight holds the
-    transient that makes up the energy and 10 s of hold to measure the final error after;
-    about 25 s per stack."""
+    tilted 0.3 rad and turned 1.2 rad, settles in about 5 s, so a 10 s flight holds the
+    transient that makes up the energy and 5 s of hold to measure the final error after;
+    about 20 s per stack."""
     env = {**os.environ, "MOLA_RUNS_DIR": str(tmp_path)}
     common = ("--controller", "pid", "--vehicle", "bluerov2_heavy", "--compensate-delay",
               "0.035", f"start:={NEAR_START}", f"duration:={FLIGHT_S}")

@@ -4,7 +4,9 @@
 # (controller_node/config/pid_bluerov2_heavy.yaml, env.residual.twist_limit_scale: 28 % less
 # power than at x 1 on the grid, position RMSE +6 %), on a vehicle drawn anew every episode
 # (+-15 % model, a 0.2 m/s current, a failed thruster in 20 % of the episodes) with a steady
-# 0-40 ms actuation delay and 10 ms of jitter. 30 min on 2 CPU cores.
+# 0-40 ms actuation delay and 10 ms of jitter. 30 min on 2 CPU cores. The shipped copy
+# flies the same network on its base at nu_max x 0.55 (ship_base_twist_limit_scale): at
+# x 0.6 its three seeds drew 24.1 % less power than the tuned PID, at x 0.55 31.1 %.
 name: tqc-ea-robust-bluerov2_heavy
 algo: tqc
 seed: 1
@@ -25,6 +27,7 @@ net_arch:
 torch_threads: 1
 checkpoint_every: 20000
 log_every: 10000
+ship_base_twist_limit_scale: 0.55
 top_quantiles_to_drop_per_net: 5
 n_quantiles: 25
 n_critics: 2

@@ -62,3 +62,4 @@ tau: 0.005
 top_quantiles_to_drop_per_net: 5
 torch_threads: 1
 total_env_steps: 1000000
+ship_base_twist_limit_scale: 0.55
