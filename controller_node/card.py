@@ -31,7 +31,7 @@ from auvstack.errors import ConfigError
 CARD_KEY = "robustness_card"
 #: The settled share every case group must reach for a policy to fly on a vehicle
 PROVEN_SETTLED = 0.99
-#: A policy's objective, by the reward it was trained on (the paper's Eqs. 13-14)
+#: A policy's objective, by the reward it was trained on (eq. 5 with Table I's weights)
 OBJECTIVES = {"tqc-hp": "precision", "tqc-ea": "energy"}
 #: The energy objective: at least this much less mean power than the tuned PID ...
 ENERGY_SAVING = 0.25
