@@ -272,14 +272,15 @@ def test_adopt_refuses_a_run_whose_meta_json_has_no_config_with_one_line(tmp_pat
     assert "meta.json has no training config" in lines[0] and "--adopt" in lines[0]
 
 
-def test_an_adopted_shipped_policy_is_evaluated_as_its_trial_and_not_trained(tmp_path):
+def test_an_adopted_shipped_policy_is_evaluated_as_its_trial_and_not_trained(tmp_path, capsys):
+    from learning import sweep
+
     path = write(tmp_path, "name: adopt\nbase: learning/recipes/tqc_hp.yaml\n"
                            "seeds: [1]\nprotocols: [grid]\n")
     out = tmp_path / "out"
-    r = run_cli("-m", "learning.sweep", str(path), "--out", str(out), "--adopt",
-                "base-seed1=tqc-hp", timeout=300)
-    assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
-    assert "base-seed1: adopted" in r.stdout and "done before, skipped" in r.stdout
+    assert sweep.main([str(path), "--out", str(out), "--adopt", "base-seed1=tqc-hp"]) == 0
+    stdout = capsys.readouterr().out
+    assert "base-seed1: adopted" in stdout and "done before, skipped" in stdout
     result = json.loads((out / "adopt" / "base-seed1" / "result.json").read_text())
     assert result["adopted"] == "controller_node/models/tqc_hp" and result["seed"] == 1
     table = (out / "adopt" / "table.md").read_text()
