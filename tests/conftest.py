@@ -100,14 +100,18 @@ def pytest_collection_modifyitems(config, items):
     in their body that starts a process or a training."""
     import inspect
 
+    slow_body: dict = {}  # per test function: its parametrized items share one source
     for item in items:
         fixtures = set(getattr(item, "fixturenames", ()))
-        try:
-            body = inspect.getsource(item.function)
-        except (OSError, TypeError):
-            body = ""
+        function = getattr(item, "function", None)
+        if function not in slow_body:
+            try:
+                body = inspect.getsource(function)
+            except (OSError, TypeError):
+                body = ""
+            slow_body[function] = any(call in body for call in _SLOW_CALLS)
         if (fixtures & {"procs", "lcm_url"} or item.get_closest_marker("training")
-                or any(call in body for call in _SLOW_CALLS)):
+                or slow_body[function]):
             item.add_marker(pytest.mark.processes)
     # Longest first: pytest-xdist hands the tests out in this order, so the modules that
     # train start at once and the in-process unit tests fill the gaps at the end, instead

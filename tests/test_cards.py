@@ -149,7 +149,10 @@ def test_a_malformed_card_is_refused_naming_the_file_and_field(tmp_path, field, 
     assert needle in str(err.value) and str(broken) in str(err.value)
 
 
-def test_a_card_is_taken_from_the_robustness_output_only_for_the_policy_that_flew(tmp_path):
+def test_a_card_is_taken_from_the_robustness_output_only_for_the_policy_that_flew(
+        tmp_path, monkeypatch):
+    # the PID's own figures are flown by make card (test_make_card_writes_...): here given
+    monkeypatch.setattr(cards, "pid_performance", lambda vehicle: dict(PID))
     path = policy_copy(tmp_path)
     flight = flight_fingerprint(MLPPolicy.load(path))
     record = {"command": "make eval VEHICLE=bluerov2_heavy ARGS=--robustness",

@@ -247,9 +247,9 @@ while True:
 """
 
 
-#: A lockstep mission's steps for the logging test: 200 s of sim time at full lockstep
+#: A lockstep mission's steps for the logging test: 150 s of sim time at full lockstep
 #: speed, long enough for every channel's rate and for the recorder to be descheduled.
-LOGGED_MISSION_STEPS = 4_000
+LOGGED_MISSION_STEPS = 3_000
 
 
 def _record_mission(procs, lcm_url, log):

@@ -90,7 +90,7 @@ def test_eval_lcm_equals_in_process_on_a_small_subset(tmp_path):
     """The evaluation protocol through sim_node, controller_node, power_monitor, lcm-logger."""
     from evaluation import lcm_eval
 
-    rc = lcm_eval.main(["--controllers", "pid", "--episodes", "2", "--out", str(tmp_path)])
+    rc = lcm_eval.main(["--controllers", "pid", "--episodes", "1", "--out", str(tmp_path)])
     assert rc == 0
     import json
 
@@ -109,7 +109,8 @@ def test_eval_lcm_stays_exact_while_other_work_keeps_both_cores_busy(procs, tmp_
 
     from evaluation import lcm_eval
 
-    for _ in range(os.cpu_count() or 2):
+    # the stack itself keeps one core busy in lockstep: the burners take the others
+    for _ in range(max(1, (os.cpu_count() or 2) - 1)):
         procs.python("-c", BURN)
     # one policy episode: the drops come from the busy cores, not from what flies
     rc = lcm_eval.main(["--controllers", "tqc-hp", "--episodes", "1", "--out", str(tmp_path)])

@@ -7,7 +7,7 @@ RC_Channels, https://ardupilot.org/sub/docs/parameters.html):
 - it sends to ``udpout:127.0.0.1:PORT`` (the bridge listens with ``udpin``, as behind
   BlueOS) a HEARTBEAT (MAV_TYPE_SUBMARINE, MAV_AUTOPILOT_ARDUPILOTMEGA) at 1 Hz, and
   streams ATTITUDE_QUATERNION and RAW_IMU (50 Hz), SCALED_PRESSURE2 (10 Hz),
-  BATTERY_STATUS and SYS_STATUS (2 Hz) and SERVO_OUTPUT_RAW (20 Hz);
+  BATTERY_STATUS and SYS_STATUS (5 Hz) and SERVO_OUTPUT_RAW (20 Hz);
 - it answers PARAM_REQUEST_READ with PARAM_VALUE from its parameter table, and
   COMMAND_LONG with COMMAND_ACK (arming as ``arm_result`` says);
 - it takes RC_CHANNELS_OVERRIDE only from system SYSID_MYGCS: channels 1-8 UINT16_MAX
@@ -61,7 +61,7 @@ def _mavlink():
 class FakeAutopilot:
     """Runs in a thread of its own once started; ``close()`` stops it."""
 
-    STREAMS_HZ = {"attitude": 50.0, "pressure": 10.0, "battery": 2.0, "servo": 20.0}
+    STREAMS_HZ = {"attitude": 50.0, "pressure": 10.0, "battery": 5.0, "servo": 20.0}
 
     def _rate_hz(self, name: str) -> float:
         if name == "leak_text":
