@@ -27,9 +27,11 @@ class Bus:
         self.lc.publish(channel, msg if isinstance(msg, bytes) else msg.encode())
 
     def spin(self, seconds: float) -> None:
+        """Handle what arrives for ``seconds``, and not a wait longer (spin(0.002) lasts
+        2 ms, not one 20 ms wait)."""
         end = time.monotonic() + seconds
-        while time.monotonic() < end:
-            self.lc.handle_timeout(20)
+        while (left := end - time.monotonic()) > 0:
+            self.lc.handle_timeout(max(1, min(20, int(left * 1000))))
 
     def drain(self, wait_ms: int = 20, most: int = 10_000) -> None:
         """Handle everything already queued (after waiting up to ``wait_ms`` for the first)."""

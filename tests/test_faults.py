@@ -143,7 +143,7 @@ def test_garbage_on_every_channel_changes_nothing(procs, lcm_url):
             data = garbage(rng, [v for k, v in valid.items() if own_type.get(ch) != k])
             blaster.publish(ch, data)
             sent += 1
-        bus.spin(0.005)  # paced: UDP itself must not drop what we want counted
+        bus.spin(0.02)  # paced: UDP itself must not drop what we want counted
     rate = sent / (time.monotonic() - t_flood)
     # The flood must land during the flight, however fast this machine runs either.
     flown_during_flood = [t.header.timestamp for t in decodable(bus, "MOLA.SIM_TICK",
