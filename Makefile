@@ -63,9 +63,10 @@ plan: $(STAMP) ## a mission's time, energy and battery per controller, in-proces
 	$(PY) -m evaluation.plan "$(MISSION)" $(if $(filter file,$(origin CONTROLLER)),,--controller $(CONTROLLER)) --vehicle $(VEHICLE) $(ARGS)
 
 # Worker processes for the suite (pytest-xdist): more than the cores, as many tests wait on
-# real processes, sockets and the wall clock rather than compute. The tests run side by
-# side, so each process keeps to one thread of numba, OpenMP and torch: threads of
-# their own would only contend for the same two cores.
+# real processes, sockets and the wall clock rather than compute (5 took longer than 4).
+# The tests run side by side, so each process keeps to one thread of numba, OpenMP and
+# torch: threads of their own would only contend for the same two cores. An idle worker
+# takes tests queued for a busy one (--dist worksteal), so none runs on alone at the end.
 TEST_JOBS ?= 4
 ONE_THREAD = OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 NUMBA_NUM_THREADS=1
 
@@ -73,7 +74,7 @@ ONE_THREAD = OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 NUMBA_NUM_THREADS=1
 # that the other tests' load cannot add to the latency they measure (pytest exits 5 when
 # ARGS selects none of them).
 test: $(STAMP) ## the whole test suite, TEST_JOBS at a time (ISOLATE=1 in a private network namespace)
-	$(ONE_THREAD) $(IN_NETNS) $(PY) -m pytest -q -n $(TEST_JOBS) -m "not realtime" $(ARGS)
+	$(ONE_THREAD) $(IN_NETNS) $(PY) -m pytest -q -n $(TEST_JOBS) --dist worksteal -m "not realtime" $(ARGS)
 	$(ONE_THREAD) $(IN_NETNS) $(PY) -m pytest -q -m realtime $(ARGS) || [ $$? -eq 5 ]
 
 test-fast: $(STAMP) ## the in-process unit tests only: no LCM processes, no training
