@@ -644,7 +644,9 @@ def test_sigterm_sends_neutral_releases_and_disarms(procs):
         assert fake.armed and fake.overrides(), "never armed"
         node.send_signal(signal.SIGTERM)
         assert node.wait(timeout=20) == 0, node.stderr.read()
-        time.sleep(0.3)
+        deadline = time.monotonic() + 10  # the fake's thread takes what is in flight
+        while fake.overrides()[-1:] != [RELEASE] and time.monotonic() < deadline:
+            time.sleep(0.05)
         assert fake.overrides()[-2:] == [NEUTRAL_8, RELEASE]
         disarm = fake.order("COMMAND_LONG", lambda m: m.command == 400 and m.param1 == 0)
         assert disarm and disarm[0] > fake.order("RC_CHANNELS_OVERRIDE")[-1]

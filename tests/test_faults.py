@@ -59,8 +59,9 @@ def test_controller_killed_sim_stops_thrusters_within_watchdog(procs, lcm_url):
     bus = TimedBus(lcm_url)
     bus.wait_for(lambda: bus.received.get("MOLA.THRUSTER_PWM"), 30, "controller up")
     bus.publish("MOLA.SIM_RESET", sim_reset_msg(FIG3_START))
-    bus.spin(2.0)
-    assert any(any(v != 1500 for v in m.pwm_us) for _, m in applied(bus)[-10:])
+    # a loaded machine is slow, not wrong: wait for the thrusters to drive, however long
+    bus.wait_for(lambda: any(any(v != 1500 for v in m.pwm_us) for _, m in applied(bus)[-10:]),
+                 30, "the controller driving the thrusters")
     t_kill = time.monotonic()
     os.killpg(ctrl.pid, signal.SIGKILL)
     bus.spin(1.5)
