@@ -83,11 +83,13 @@ class Performance:
         """The policy's relative change against the PID in ``key`` (−0.25: 25 % lower)."""
         return self.policy[key] / self.pid[key] - 1.0
 
+    def pct(self, key: str) -> str:
+        """:meth:`change` as the tables and refusals write it: ``-24.8 %``."""
+        return f"{100 * self.change(key):+.1f} %"
+
     def misses(self) -> list[str]:
         """The targets missed, each with its measured change; empty if every one is met."""
-        def pct(key: str) -> str:
-            return f"{100 * self.change(key):+.1f} %"
-
+        pct = self.pct
         if self.objective == "precision":
             return [f"{label} {pct(key)} (must be lower)" for key, label in
                     (("rmse_z", "z"), ("rmse_theta", "θ"), ("settling_time_s", "t_s"))
@@ -146,12 +148,17 @@ class RobustnessCard:
         """The largest hold over the groups: (m, rad)."""
         return (max(g.hold_m for g in self.groups), max(g.hold_rad for g in self.groups))
 
+    def unsettled(self) -> GroupResult | None:
+        """The weakest group if it settles below :data:`PROVEN_SETTLED`, else None."""
+        worst = self.weakest()
+        return worst if worst.settled < PROVEN_SETTLED else None
+
     def shortfall(self) -> str | None:
         """None if the card proves its policy (every group settled at least
         :data:`PROVEN_SETTLED`, every target of its objective met); otherwise why not, in
         a few words naming the worst case or the targets missed."""
-        worst = self.weakest()
-        if worst.settled < PROVEN_SETTLED:
+        worst = self.unsettled()
+        if worst is not None:
             return (f"settles {100 * worst.settled:.1f} % in '{worst.worst_case}' "
                     f"({worst.group}), below {100 * PROVEN_SETTLED:g} %")
         misses = self.performance.misses()

@@ -201,10 +201,7 @@ def shipped_policies() -> list[tuple[str, str, Path]]:
 def against_pid(card: RobustnessCard) -> str:
     """The card's objective and its measured changes against the PID, in one cell."""
     perf = card.performance
-
-    def pct(key: str) -> str:
-        return f"{100 * perf.change(key):+.1f} %"
-
+    pct = perf.pct
     if perf.objective == "precision":
         figures = f"z {pct('rmse_z')}, θ {pct('rmse_theta')}, t_s {pct('settling_time_s')}"
     else:
@@ -217,9 +214,9 @@ def verdict(card: RobustnessCard | None) -> str:
     """Whether controller_node flies the policy on dead reckoning, and if not, in brief why."""
     if card is None:
         return "refused: no card"
-    weakest = card.weakest()
-    if weakest.settled < PROVEN_SETTLED:
-        return f"refused: {100 * weakest.settled:.1f} % in {weakest.worst_case}"
+    unsettled = card.unsettled()
+    if unsettled is not None:
+        return f"refused: {100 * unsettled.settled:.1f} % in {unsettled.worst_case}"
     return "refused: short of its targets" if card.performance.misses() else "flies"
 
 
