@@ -39,13 +39,6 @@ from auvstack.errors import ConfigError
 PROG = "plan"
 
 
-def shipped_controllers(vehicle) -> list[str]:
-    """``pid`` and every policy shipped for ``vehicle`` (a Vehicle)."""
-    from controller_node import controllers
-
-    return controllers.shipped_controllers(vehicle.name)
-
-
 def build(spec: str, vehicle, allocation: str = "least-squares", compensate: str = "auto"):
     """The controller ``spec`` as controller_node flies it with the same ``--allocation``
     and ``--compensate-delay``: ``auto`` compensates the delay a policy records
@@ -109,6 +102,7 @@ def main(argv=None) -> int:
 
     def body():
         from auvstack.vehicle import load_vehicle
+        from controller_node.controllers import shipped_controllers
         from mission_runner.mission_file import load_mission
         from mission_runner.plan import plan_mission
 
@@ -119,7 +113,7 @@ def main(argv=None) -> int:
                               source=vehicle.source)
         if not 0.0 < args.state_of_charge <= 1.0:
             raise ConfigError(f"--state-of-charge {args.state_of_charge:g}: give (0, 1]")
-        names = [args.controller] if args.controller else shipped_controllers(vehicle)
+        names = [args.controller] if args.controller else shipped_controllers(vehicle.name)
         t0 = time.perf_counter()
         controllers = {name: build(name, vehicle, args.allocation, args.compensate_delay)
                        for name in names}

@@ -115,8 +115,7 @@ def pytest_collection_modifyitems(config, items):
             item.add_marker(pytest.mark.processes)
     # Longest first: pytest-xdist hands the tests out in this order, so the modules that
     # train start at once and the in-process unit tests fill the gaps at the end, instead
-    # of a training test starting late and running on alone (on a clean clone the parallel
-    # phase took 397 and 463 s so, 477 s in collection order). A module's tests stay
+    # of a training test starting late and running on alone. A module's tests stay
     # together and in their order (its module-scoped fixtures are set up once).
     def rank(item) -> int:
         return 0 if item.get_closest_marker("training") else \

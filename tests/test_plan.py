@@ -13,7 +13,8 @@ from conftest import PYTHON, ROOT, fresh_lcm_url, run_cli
 
 from auvstack import VEHICLES_DIR
 from auvstack.vehicle import load_vehicle
-from evaluation.plan import build, shipped_controllers
+from controller_node.controllers import shipped_controllers
+from evaluation.plan import build
 from mission_runner.energy import ReturnModel
 from mission_runner.mission_file import load_mission
 from mission_runner.plan import plan_mission
@@ -95,7 +96,7 @@ def test_a_current_costs_energy_and_a_sagging_battery_changes_the_flight():
 def test_make_plan_prints_every_shipped_controllers_time_energy_charge_and_reserve():
     r = run_cli("-m", "evaluation.plan", str(SURVEY), timeout=300)
     assert r.returncode == 0, r.stderr
-    names = shipped_controllers(load_vehicle("mola"))
+    names = shipped_controllers(load_vehicle("mola").name)
     assert len(names) == 5
     pattern = re.compile(r"^  (\S+): 9/9 waypoints in ([\d.]+) s, ([\d.]+) kJ \(([\d.]+) Wh "
                          r"from the battery\), charge 100\.0 % -> ([\d.]+) %, ([\d.]+) Wh left, "
